@@ -1,0 +1,718 @@
+//! Reading a URDF into a validated [`RobotDescription`] and selecting a chain into a [`Model`].
+
+use crate::actuators::ActuatorTable;
+use crate::error::{ErrorKind, Location, ModelError};
+use crate::model::{Actuator, Body, Inertia, Joint, JointKind, Model};
+use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The URDF type of a joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UrdfJointType {
+    /// `revolute`: rotation within limits.
+    Revolute,
+    /// `continuous`: rotation without limits.
+    Continuous,
+    /// `prismatic`: translation within limits.
+    Prismatic,
+    /// `fixed`.
+    Fixed,
+    /// `floating` (6 dof): unsupported on a chain.
+    Floating,
+    /// `planar` (3 dof): unsupported on a chain.
+    Planar,
+    /// `spherical` (3 dof): unsupported on a chain.
+    Spherical,
+}
+
+impl UrdfJointType {
+    /// Whether the joint has one degree of freedom the model can use.
+    pub fn is_one_dof(self) -> bool {
+        matches!(self, Self::Revolute | Self::Continuous | Self::Prismatic)
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Self::Revolute => "revolute",
+            Self::Continuous => "continuous",
+            Self::Prismatic => "prismatic",
+            Self::Fixed => "fixed",
+            Self::Floating => "floating",
+            Self::Planar => "planar",
+            Self::Spherical => "spherical",
+        }
+    }
+}
+
+/// A validated URDF link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkDesc {
+    /// Link name.
+    pub name: String,
+    /// Mass properties in the link frame; `None` when the link has no `<inertial>` (massless).
+    pub inertial: Option<Inertia<f64>>,
+    /// Line of the `<link>` element.
+    pub line: Option<usize>,
+}
+
+/// A validated URDF joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointDesc {
+    /// Joint name.
+    pub name: String,
+    /// URDF type.
+    pub kind: UrdfJointType,
+    /// Index of the parent link in [`RobotDescription::links`].
+    pub parent: usize,
+    /// Index of the child link.
+    pub child: usize,
+    /// Rotation of the joint frame in the parent link frame (URDF rpy).
+    pub origin_rotation: Matrix3<f64>,
+    /// Joint frame origin in the parent link frame, m.
+    pub origin_translation: Vector3<f64>,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+    /// Lower limit (rad or m); −∞ for continuous.
+    pub lower: f64,
+    /// Upper limit (rad or m); +∞ for continuous.
+    pub upper: f64,
+    /// `<limit effort>`, N·m or N.
+    pub effort: f64,
+    /// `<limit velocity>`, rad/s or m/s.
+    pub velocity: f64,
+    /// Whether the joint mimics another.
+    pub mimic: bool,
+    /// Line of the `<joint>` element.
+    pub line: Option<usize>,
+}
+
+/// A whole URDF robot after validation: a tree of links and joints.
+#[derive(Debug, Clone)]
+pub struct RobotDescription {
+    /// Robot name.
+    pub name: String,
+    /// Links in file order.
+    pub links: Vec<LinkDesc>,
+    /// Joints in file order.
+    pub joints: Vec<JointDesc>,
+    /// Index of the root link.
+    pub root: usize,
+    /// The file it came from, if any.
+    pub file: Option<PathBuf>,
+    parent_joint: Vec<Option<usize>>,
+    child_joints: Vec<Vec<usize>>,
+}
+
+/// Which chain to build and how (tip, locks, actuators).
+#[derive(Debug, Clone, Default)]
+pub struct ChainOptions {
+    /// Tip link; `None` picks the only leaf of the tree (an error if there are several).
+    pub tip: Option<String>,
+    /// Joints held rigid at the given value (rad or m).
+    pub locks: Vec<(String, f64)>,
+    /// Actuator data; `None` takes peak torque and speed from the URDF `<limit>`, rotor inertia 0.
+    pub actuators: Option<ActuatorTable>,
+}
+
+fn err(kind: ErrorKind, file: &Option<PathBuf>, line: Option<usize>) -> ModelError {
+    ModelError {
+        location: Location {
+            file: file.clone(),
+            line,
+        },
+        kind,
+    }
+}
+
+/// Lines of the `<link>` and `<joint>` elements by name, in document order, from a first pass
+/// with a position-aware XML parser (urdf-rs reports no positions).
+#[derive(Default)]
+struct XmlIndex {
+    links: HashMap<String, Vec<usize>>,
+    joints: HashMap<String, Vec<usize>>,
+}
+
+impl XmlIndex {
+    fn line(map: &HashMap<String, Vec<usize>>, name: &str, occurrence: usize) -> Option<usize> {
+        map.get(name)
+            .and_then(|v| v.get(occurrence.min(v.len().saturating_sub(1))).copied())
+    }
+}
+
+const JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+fn scan_xml(text: &str, file: &Option<PathBuf>) -> Result<XmlIndex, ModelError> {
+    if text.trim().is_empty() {
+        return Err(err(ErrorKind::Xml("the file is empty".into()), file, None));
+    }
+    let doc = roxmltree::Document::parse(text).map_err(|e| {
+        let pos = e.pos();
+        err(ErrorKind::Xml(e.to_string()), file, Some(pos.row as usize))
+    })?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "robot" {
+        return Err(err(
+            ErrorKind::Xml(format!(
+                "the root element is <{}>, expected <robot>",
+                root.tag_name().name()
+            )),
+            file,
+            Some(doc.text_pos_at(root.range().start).row as usize),
+        ));
+    }
+    let mut index = XmlIndex::default();
+    for node in root.children().filter(|n| n.is_element()) {
+        let line = doc.text_pos_at(node.range().start).row as usize;
+        let name = node.attribute("name").unwrap_or("").to_string();
+        match node.tag_name().name() {
+            "link" => index.links.entry(name).or_default().push(line),
+            "joint" => {
+                if let Some(t) = node.attribute("type") {
+                    if !JOINT_TYPES.contains(&t) {
+                        return Err(err(
+                            ErrorKind::InvalidJoint {
+                                joint: name,
+                                reason: format!(
+                                    "unknown type `{t}` (expected one of {})",
+                                    JOINT_TYPES.join(", ")
+                                ),
+                            },
+                            file,
+                            Some(line),
+                        ));
+                    }
+                }
+                index.joints.entry(name).or_default().push(line)
+            }
+            _ => {}
+        }
+    }
+    Ok(index)
+}
+
+fn check_finite(v: &[f64], what: &str) -> Result<(), String> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("{what} has a non-finite value {v:?}"))
+    }
+}
+
+fn validate_inertial(i: &urdf_rs::Inertial) -> Result<Inertia<f64>, String> {
+    let m = i.mass.value;
+    check_finite(&[m], "<mass value>")?;
+    if m < 0.0 {
+        return Err(format!("<mass value> = {m} is negative"));
+    }
+    check_finite(&i.origin.xyz.0, "<inertial><origin xyz>")?;
+    check_finite(&i.origin.rpy.0, "<inertial><origin rpy>")?;
+    let t = &i.inertia;
+    check_finite(&[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz], "<inertia>")?;
+    let local = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
+    let eig = SymmetricEigen::new(local).eigenvalues;
+    let scale = eig.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    let tol = 1e-9 * scale.max(1e-12);
+    let (mut l, mut s) = (eig.as_slice().to_vec(), 0.0);
+    l.sort_by(f64::total_cmp);
+    if l[0] < -tol {
+        return Err(format!(
+            "inertia tensor is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
+            l[0], l[1], l[2]
+        ));
+    }
+    // A massless link with inertia is a lumped, identified parameter (the PUMA 560's link 1 of
+    // Armstrong-Khatib-Burdick has only Izz): the triangle inequality of a real body is
+    // enforced only when the link has mass.
+    s += l[0] + l[1];
+    if m > 0.0 && s < l[2] - tol {
+        return Err(format!(
+            "inertia tensor violates the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e}",
+            l[0], l[1], l[2]
+        ));
+    }
+    let r = rpy(&i.origin.rpy.0);
+    Ok(Inertia {
+        mass: m,
+        com: Vector3::from(i.origin.xyz.0),
+        inertia_com: r * local * r.transpose(),
+    })
+}
+
+fn rpy(v: &[f64; 3]) -> Matrix3<f64> {
+    Rotation3::from_euler_angles(v[0], v[1], v[2]).into_inner()
+}
+
+impl RobotDescription {
+    /// Reads and validates a URDF file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ModelError::new(ErrorKind::Io(e.to_string())).in_file(path))?;
+        Self::parse(&text, Some(path.to_path_buf()))
+    }
+
+    /// Reads and validates URDF text.
+    pub fn from_urdf_str(text: &str) -> Result<Self, ModelError> {
+        Self::parse(text, None)
+    }
+
+    fn parse(text: &str, file: Option<PathBuf>) -> Result<Self, ModelError> {
+        let xml = scan_xml(text, &file)?;
+        let robot = urdf_rs::read_from_string(text)
+            .map_err(|e| err(ErrorKind::Xml(e.to_string()), &file, None))?;
+        if robot.links.is_empty() {
+            return Err(err(ErrorKind::Empty, &file, None));
+        }
+        let mut index: HashMap<&str, usize> = HashMap::new();
+        let mut links = Vec::with_capacity(robot.links.len());
+        for (k, l) in robot.links.iter().enumerate() {
+            let dup = index.contains_key(l.name.as_str());
+            let line = XmlIndex::line(&xml.links, &l.name, usize::from(dup));
+            if index.insert(l.name.as_str(), k).is_some() {
+                return Err(err(ErrorKind::DuplicateLink(l.name.clone()), &file, line));
+            }
+            // urdf-rs fills a missing <inertial> with zeros: that is a massless link.
+            let inertial = validate_inertial(&l.inertial).map_err(|reason| {
+                err(
+                    ErrorKind::InvalidInertial {
+                        link: l.name.clone(),
+                        reason,
+                    },
+                    &file,
+                    line,
+                )
+            })?;
+            links.push(LinkDesc {
+                name: l.name.clone(),
+                inertial: (inertial.mass > 0.0 || inertial.inertia_com.abs().max() > 0.0)
+                    .then_some(inertial),
+                line,
+            });
+        }
+        let mut joint_names: HashMap<&str, usize> = HashMap::new();
+        let mut joints = Vec::with_capacity(robot.joints.len());
+        let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
+        let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
+        for (k, j) in robot.joints.iter().enumerate() {
+            let dup = joint_names.contains_key(j.name.as_str());
+            let line = XmlIndex::line(&xml.joints, &j.name, usize::from(dup));
+            let bad = |reason: String| {
+                err(
+                    ErrorKind::InvalidJoint {
+                        joint: j.name.clone(),
+                        reason,
+                    },
+                    &file,
+                    line,
+                )
+            };
+            if joint_names.insert(j.name.as_str(), k).is_some() {
+                return Err(err(ErrorKind::DuplicateJoint(j.name.clone()), &file, line));
+            }
+            let find = |name: &str, role| {
+                index.get(name).copied().ok_or_else(|| {
+                    err(
+                        ErrorKind::UnknownLink {
+                            joint: j.name.clone(),
+                            role,
+                            link: name.to_string(),
+                        },
+                        &file,
+                        line,
+                    )
+                })
+            };
+            let parent = find(&j.parent.link, "parent")?;
+            let child = find(&j.child.link, "child")?;
+            if let Some(other) = parent_joint[child] {
+                return Err(err(
+                    ErrorKind::Loop {
+                        link: links[child].name.clone(),
+                        joints: format!("`{}` and `{}`", joints_name(&joints, other), j.name),
+                    },
+                    &file,
+                    line,
+                ));
+            }
+            check_finite(&j.origin.xyz.0, "<origin xyz>").map_err(bad)?;
+            check_finite(&j.origin.rpy.0, "<origin rpy>").map_err(bad)?;
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Revolute => UrdfJointType::Revolute,
+                urdf_rs::JointType::Continuous => UrdfJointType::Continuous,
+                urdf_rs::JointType::Prismatic => UrdfJointType::Prismatic,
+                urdf_rs::JointType::Fixed => UrdfJointType::Fixed,
+                urdf_rs::JointType::Floating => UrdfJointType::Floating,
+                urdf_rs::JointType::Planar => UrdfJointType::Planar,
+                urdf_rs::JointType::Spherical => UrdfJointType::Spherical,
+            };
+            let a = Vector3::from(j.axis.xyz.0);
+            check_finite(a.as_slice(), "<axis xyz>").map_err(bad)?;
+            let axis = if kind.is_one_dof() || kind == UrdfJointType::Planar {
+                Unit::try_new(a, 1e-9)
+                    .ok_or_else(|| bad(format!("<axis xyz> = {:?} has zero length", a.as_slice())))?
+                    .into_inner()
+            } else {
+                a
+            };
+            let lim = &j.limit;
+            let (mut lower, mut upper) = (lim.lower, lim.upper);
+            if matches!(kind, UrdfJointType::Revolute | UrdfJointType::Prismatic) {
+                if lower.is_nan() || upper.is_nan() {
+                    return Err(bad(format!(
+                        "<limit> has NaN (lower {lower}, upper {upper})"
+                    )));
+                }
+                if lower > upper {
+                    return Err(bad(format!(
+                        "<limit lower> = {lower} is above upper = {upper}"
+                    )));
+                }
+                if lower == upper && lim.effort == 0.0 && lim.velocity == 0.0 {
+                    return Err(bad(format!(
+                        "{} joint has no <limit lower upper effort velocity> (URDF requires it)",
+                        kind.name()
+                    )));
+                }
+            }
+            if kind == UrdfJointType::Continuous {
+                lower = f64::NEG_INFINITY;
+                upper = f64::INFINITY;
+            }
+            for (v, what) in [(lim.effort, "effort"), (lim.velocity, "velocity")] {
+                if v.is_nan() || v < 0.0 {
+                    return Err(bad(format!("<limit {what}> = {v} must be >= 0")));
+                }
+            }
+            parent_joint[child] = Some(k);
+            child_joints[parent].push(k);
+            joints.push(JointDesc {
+                name: j.name.clone(),
+                kind,
+                parent,
+                child,
+                origin_rotation: rpy(&j.origin.rpy.0),
+                origin_translation: Vector3::from(j.origin.xyz.0),
+                axis,
+                lower,
+                upper,
+                effort: lim.effort,
+                velocity: lim.velocity,
+                mimic: j.mimic.is_some(),
+                line,
+            });
+        }
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&k| parent_joint[k].is_none())
+            .collect();
+        if roots.len() != 1 {
+            let names = if roots.is_empty() {
+                "none (the joints form a cycle)".to_string()
+            } else {
+                roots
+                    .iter()
+                    .map(|&k| format!("`{}`", links[k].name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let line = roots.get(1).and_then(|&k| links[k].line);
+            return Err(err(ErrorKind::Roots(names), &file, line));
+        }
+        let root = roots[0];
+        // Every link must be reachable from the root; a cycle elsewhere is a loop.
+        let mut seen = vec![false; links.len()];
+        let mut stack = vec![root];
+        while let Some(l) = stack.pop() {
+            seen[l] = true;
+            stack.extend(child_joints[l].iter().map(|&j| joints[j].child));
+        }
+        if let Some(k) = seen.iter().position(|s| !s) {
+            return Err(err(
+                ErrorKind::Loop {
+                    link: links[k].name.clone(),
+                    joints: "forming a cycle unreachable from the root".to_string(),
+                },
+                &file,
+                links[k].line,
+            ));
+        }
+        Ok(RobotDescription {
+            name: robot.name,
+            links,
+            joints,
+            root,
+            file,
+            parent_joint,
+            child_joints,
+        })
+    }
+
+    /// Index of a link by name.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// Index of a joint by name.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Total mass of all links, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.links
+            .iter()
+            .filter_map(|l| l.inertial.as_ref())
+            .map(|i| i.mass)
+            .sum()
+    }
+
+    /// Links with no child joint.
+    pub fn leaves(&self) -> Vec<&str> {
+        (0..self.links.len())
+            .filter(|&k| self.child_joints[k].is_empty())
+            .map(|k| self.links[k].name.as_str())
+            .collect()
+    }
+
+    /// The joints from the root to `tip`, in order (indices into [`Self::joints`]).
+    pub fn path_to(&self, tip: usize) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut l = tip;
+        while let Some(j) = self.parent_joint[l] {
+            path.push(j);
+            l = self.joints[j].parent;
+        }
+        path.reverse();
+        path
+    }
+
+    /// The tip link a chain would use: the given one, or the only leaf.
+    pub fn resolve_tip(&self, tip: Option<&str>) -> Result<usize, ModelError> {
+        match tip {
+            Some(t) => self
+                .link_index(t)
+                .ok_or_else(|| err(ErrorKind::UnknownTip(t.to_string()), &self.file, None)),
+            None => {
+                let leaves = self.leaves();
+                if leaves.len() == 1 {
+                    Ok(self.link_index(leaves[0]).unwrap_or(self.root))
+                } else {
+                    Err(err(
+                        ErrorKind::AmbiguousTip(leaves.join(", ")),
+                        &self.file,
+                        None,
+                    ))
+                }
+            }
+        }
+    }
+
+    fn joint_err(&self, j: usize, kind: ErrorKind) -> ModelError {
+        err(kind, &self.file, self.joints[j].line)
+    }
+
+    /// Builds the serial-chain model from the root to the tip (SPEC §1): joints off the path and
+    /// locked joints become rigid, their links merged into the body that carries them.
+    pub fn build_model(&self, opts: &ChainOptions) -> Result<Model<f64>, ModelError> {
+        let tip = self.resolve_tip(opts.tip.as_deref())?;
+        let path = self.path_to(tip);
+        let mut on_path = vec![false; self.joints.len()];
+        for &j in &path {
+            on_path[j] = true;
+        }
+        let mut lock_value: Vec<Option<f64>> = vec![None; self.joints.len()];
+        for (name, v) in &opts.locks {
+            let bad = |reason: String| {
+                ModelError::new(ErrorKind::InvalidLock {
+                    joint: name.clone(),
+                    reason,
+                })
+                .at_line(None)
+            };
+            let j = self
+                .joint_index(name)
+                .ok_or_else(|| bad("the URDF has no such joint".into()))?;
+            let jd = &self.joints[j];
+            if !jd.kind.is_one_dof() {
+                return Err(bad(format!("it is a {} joint", jd.kind.name())));
+            }
+            if !v.is_finite() || *v < jd.lower || *v > jd.upper {
+                return Err(bad(format!(
+                    "value {v} is outside its limits [{}, {}]",
+                    jd.lower, jd.upper
+                )));
+            }
+            lock_value[j] = Some(*v);
+        }
+        let mut active = vec![false; self.joints.len()];
+        for &j in &path {
+            let jd = &self.joints[j];
+            if lock_value[j].is_some() || jd.kind == UrdfJointType::Fixed {
+                continue;
+            }
+            if !jd.kind.is_one_dof() {
+                return Err(self.joint_err(
+                    j,
+                    ErrorKind::UnsupportedJoint {
+                        joint: jd.name.clone(),
+                        kind: jd.kind.name().to_string(),
+                    },
+                ));
+            }
+            if jd.mimic {
+                return Err(self.joint_err(j, ErrorKind::MimicOnChain(jd.name.clone())));
+            }
+            active[j] = true;
+        }
+        if !active.iter().any(|&a| a) {
+            return Err(err(
+                ErrorKind::NoActiveJoint(self.links[tip].name.clone()),
+                &self.file,
+                self.links[tip].line,
+            ));
+        }
+        if let Some(table) = &opts.actuators {
+            for name in table.entries.keys() {
+                if self.joint_index(name).is_none() {
+                    return Err(ModelError {
+                        location: Location {
+                            file: table.file.clone(),
+                            line: table.lines.get(name).copied(),
+                        },
+                        kind: ErrorKind::UnknownActuatorJoint(name.clone()),
+                    });
+                }
+            }
+        }
+
+        let mut joints: Vec<Joint<f64>> = Vec::new();
+        let mut bodies: Vec<Body<f64>> = Vec::new();
+        let mut base = Body {
+            links: Vec::new(),
+            inertia: Inertia::zero(),
+        };
+        let mut tip_frame = (Matrix3::identity(), Vector3::zeros());
+        // Depth-first walk: (link, carrying body (None = world), link frame in that body frame).
+        let mut stack: Vec<(usize, Option<usize>, Matrix3<f64>, Vector3<f64>)> =
+            vec![(self.root, None, Matrix3::identity(), Vector3::zeros())];
+        while let Some((l, body, r, p)) = stack.pop() {
+            let target = match body {
+                Some(b) => &mut bodies[b],
+                None => &mut base,
+            };
+            target.links.push(self.links[l].name.clone());
+            if let Some(i) = &self.links[l].inertial {
+                target.inertia = target.inertia.merged(&i.transformed(&r, &p));
+            }
+            if l == tip {
+                tip_frame = (r, p);
+            }
+            // Push children in reverse so that they are visited in file order.
+            for &j in self.child_joints[l].iter().rev() {
+                let jd = &self.joints[j];
+                let ro = r * jd.origin_rotation;
+                let po = r * jd.origin_translation + p;
+                if active[j] {
+                    let actuator = self.actuator_for(j, opts.actuators.as_ref());
+                    joints.push(Joint {
+                        name: jd.name.clone(),
+                        kind: if jd.kind == UrdfJointType::Prismatic {
+                            JointKind::Prismatic
+                        } else {
+                            JointKind::Revolute
+                        },
+                        origin_rotation: ro,
+                        origin_translation: po,
+                        axis: jd.axis,
+                        lower: jd.lower,
+                        upper: jd.upper,
+                        actuator,
+                    });
+                    bodies.push(Body {
+                        links: Vec::new(),
+                        inertia: Inertia::zero(),
+                    });
+                    stack.push((
+                        jd.child,
+                        Some(bodies.len() - 1),
+                        Matrix3::identity(),
+                        Vector3::zeros(),
+                    ));
+                } else {
+                    let v = lock_value[j].unwrap_or_else(|| {
+                        if jd.kind.is_one_dof() {
+                            0.0f64.clamp(jd.lower, jd.upper)
+                        } else {
+                            0.0
+                        }
+                    });
+                    let (rm, pm) = match jd.kind {
+                        UrdfJointType::Revolute | UrdfJointType::Continuous => (
+                            Rotation3::from_axis_angle(&Unit::new_unchecked(jd.axis), v)
+                                .into_inner(),
+                            Vector3::zeros(),
+                        ),
+                        UrdfJointType::Prismatic => (Matrix3::identity(), jd.axis * v),
+                        _ => (Matrix3::identity(), Vector3::zeros()),
+                    };
+                    stack.push((jd.child, body, ro * rm, ro * pm + po));
+                }
+            }
+        }
+        // Depth-first order reaches the active joints in path order: each is discovered only
+        // after the body of the one before it.
+        let model = Model {
+            name: self.name.clone(),
+            joints,
+            bodies,
+            base,
+            tip_link: self.links[tip].name.clone(),
+            tip_rotation: tip_frame.0,
+            tip_translation: tip_frame.1,
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            locked: opts.locks.clone(),
+        };
+        if let Some(j) = crate::dynamics::joint_moving_no_mass(&model) {
+            let k = self.joint_index(&model.joints[j].name).unwrap_or(0);
+            return Err(self.joint_err(
+                k,
+                ErrorKind::MassMatrixSingular(model.joints[j].name.clone()),
+            ));
+        }
+        Ok(model)
+    }
+
+    fn actuator_for(&self, j: usize, table: Option<&ActuatorTable>) -> Actuator<f64> {
+        let jd = &self.joints[j];
+        match table.and_then(|t| t.entries.get(&jd.name)) {
+            Some(a) => Actuator {
+                gear_ratio: a.gear_ratio,
+                rotor_inertia: a.rotor_inertia,
+                peak_torque: a.peak_torque,
+                max_speed: a.max_speed,
+                no_load_speed: a.no_load_speed,
+            },
+            None => Actuator {
+                gear_ratio: 1.0,
+                rotor_inertia: 0.0,
+                peak_torque: jd.effort,
+                max_speed: jd.velocity,
+                no_load_speed: None,
+            },
+        }
+    }
+}
+
+fn joints_name(joints: &[JointDesc], k: usize) -> &str {
+    joints.get(k).map(|j| j.name.as_str()).unwrap_or("?")
+}
