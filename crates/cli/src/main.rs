@@ -1,1 +1,61 @@
-fn main() {}
+//! `artisan-design`: dynamic design optimization of robot manipulators.
+//!
+//! Exit codes: 0 success, 1 an optimization that did not converge (its report is still
+//! written), 2 bad input (a file, an option or a value), 3 an internal error.
+
+mod inspect;
+mod metrics;
+mod robot;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+const EXAMPLES: &str = "\
+Examples:
+  artisan-design inspect robots/puma560/puma560.urdf --tip link6
+  artisan-design inspect robots/puma560/puma560.urdf --tip link3 --json
+  artisan-design metrics robots/puma560/puma560.urdf --tip link6 --q 0,0,0,0,0,0
+  artisan-design metrics robots/artisan4/artisan4.urdf --tip wrist --configs configs.json
+
+Exit codes: 0 success, 1 optimization not converged (report written), 2 bad input, 3 internal error.";
+
+/// Dynamic design optimization of robot manipulators (operational-space formulation).
+#[derive(Parser, Debug)]
+#[command(name = "artisan-design", version, about, after_help = EXAMPLES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Print the joints, bodies, masses, actuators and the chain to the tip of a robot.
+    #[command(
+        after_help = "Example:\n  artisan-design inspect robots/puma560/puma560.urdf --tip link6 --lock joint4=0"
+    )]
+    Inspect(inspect::InspectArgs),
+    /// Print J, J̇q̇, A, g, b (and more) at given configurations, as JSON.
+    #[command(
+        after_help = "Examples:\n  artisan-design metrics robots/puma560/puma560.urdf --tip link6 --q 0.3,-0.7,0.9,0.2,-0.4,0.6 --task pose\n  artisan-design metrics robots/planar2r/planar2r.urdf --tip tip --configs configs.json\n\nconfigs.json: [{\"q\": [0.1, 0.2], \"qd\": [1.0, 0.0]}, {\"q\": [0.5, -0.3]}]"
+    )]
+    Metrics(metrics::MetricsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Inspect(a) => inspect::run(a),
+        Command::Metrics(a) => metrics::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<robot::InputError>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(3)
+            }
+        }
+    }
+}

@@ -152,15 +152,15 @@ pub fn kinetic_energy<T: Scalar>(model: &Model<T>, data: &Data<T>, qd: &[T]) -> 
     let mut v: Spatial<T> = (Vector3::zeros(), Vector3::zeros());
     let mut e = T::zero();
     let half: T = crate::lit(0.5);
-    for i in 0..model.nq() {
+    for (i, &qdi) in qd.iter().enumerate().take(model.nq()) {
         let s = motion_axis(model, data, i);
-        v = (v.0 + s.0 * qd[i], v.1 + s.1 * qd[i]);
+        v = (v.0 + s.0 * qdi, v.1 + s.1 * qdi);
         let b = &data.bodies[i];
         let inertia = &model.bodies[i].inertia;
         let vc = v.1 + v.0.cross(&b.com);
         let ic = b.rotation * inertia.inertia_com * b.rotation.transpose();
         e += half * (inertia.mass * vc.norm_squared() + v.0.dot(&(ic * v.0)));
-        e += half * model.joints[i].actuator.armature() * qd[i] * qd[i];
+        e += half * model.joints[i].actuator.armature() * qdi * qdi;
     }
     e
 }
@@ -172,7 +172,7 @@ pub fn joint_moving_no_mass(model: &Model<f64>) -> Option<usize> {
     let n = model.nq();
     let mut data = Data::new(model);
     let mut failing = None;
-    for (k, frac) in [0.5f64, 0.3183].into_iter().enumerate() {
+    for (k, frac) in [0.5f64, 0.3].into_iter().enumerate() {
         let q: Vec<f64> = model
             .joints
             .iter()
@@ -197,7 +197,7 @@ pub fn joint_moving_no_mass(model: &Model<f64>) -> Option<usize> {
                 a[(j, j)] -= l * l;
             }
             let d = a[(j, j)];
-            if !(d > 1e-10 * scale) {
+            if d.is_nan() || d <= 1e-10 * scale {
                 bad = Some(j);
                 break;
             }

@@ -603,8 +603,8 @@ impl RobotDescription {
         };
         let mut tip_frame = (Matrix3::identity(), Vector3::zeros());
         // Depth-first walk: (link, carrying body (None = world), link frame in that body frame).
-        let mut stack: Vec<(usize, Option<usize>, Matrix3<f64>, Vector3<f64>)> =
-            vec![(self.root, None, Matrix3::identity(), Vector3::zeros())];
+        type Visit = (usize, Option<usize>, Matrix3<f64>, Vector3<f64>);
+        let mut stack: Vec<Visit> = vec![(self.root, None, Matrix3::identity(), Vector3::zeros())];
         while let Some((l, body, r, p)) = stack.pop() {
             let target = match body {
                 Some(b) => &mut bodies[b],

@@ -1,0 +1,170 @@
+//! Loading a robot from the command line's options.
+
+use anyhow::{bail, Context, Result};
+use artisan_dynamics::{ActuatorTable, ChainOptions, Model, RobotDescription};
+use clap::Args;
+use std::path::{Path, PathBuf};
+
+/// Options that select a robot and its chain; shared by every subcommand.
+#[derive(Args, Debug, Clone)]
+pub struct RobotArgs {
+    /// The robot's URDF file.
+    pub robot: PathBuf,
+    /// Actuator file (TOML, one table per joint). Default: `actuators.toml` beside the URDF if
+    /// it exists, else peak torque and speed from the URDF's <limit>, rotor inertia 0.
+    #[arg(long, value_name = "FILE")]
+    pub actuators: Option<PathBuf>,
+    /// Ignore an `actuators.toml` beside the URDF.
+    #[arg(long, conflicts_with = "actuators")]
+    pub no_actuators: bool,
+    /// Tip link: the chain runs from the root link to it. Default: the only leaf link.
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+    /// Hold a joint rigid at a value (rad or m); repeatable.
+    #[arg(long = "lock", value_name = "NAME=VALUE", value_parser = parse_lock)]
+    pub locks: Vec<(String, f64)>,
+}
+
+fn parse_lock(s: &str) -> std::result::Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=VALUE, got `{s}`"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{value}` is not a number (in `{s}`)"))?;
+    if !v.is_finite() {
+        return Err(format!("lock value of `{name}` must be finite"));
+    }
+    Ok((name.trim().to_string(), v))
+}
+
+/// A comma-separated list of finite numbers on the command line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Numbers(pub Vec<f64>);
+
+/// Parses a comma-separated list of finite numbers.
+pub fn parse_list(s: &str) -> std::result::Result<Numbers, String> {
+    s.split(',')
+        .map(|x| {
+            let x = x.trim();
+            match x.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!("`{x}` is not a finite number (in `{s}`)")),
+            }
+        })
+        .collect::<std::result::Result<Vec<f64>, String>>()
+        .map(Numbers)
+}
+
+/// A loaded robot: the description, where its actuators came from, and the chain model.
+pub struct Loaded {
+    pub description: RobotDescription,
+    pub actuators_file: Option<(PathBuf, bool)>,
+    pub actuators: Option<ActuatorTable>,
+}
+
+impl RobotArgs {
+    /// Reads the URDF and the actuator file.
+    pub fn load(&self) -> Result<Loaded> {
+        let description = RobotDescription::from_file(&self.robot).map_err(input_error)?;
+        let beside = self
+            .robot
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("actuators.toml");
+        let actuators_file = match (&self.actuators, self.no_actuators) {
+            (Some(f), _) => Some((f.clone(), false)),
+            (None, false) if beside.is_file() => Some((beside, true)),
+            _ => None,
+        };
+        let actuators = match &actuators_file {
+            Some((f, _)) => Some(ActuatorTable::from_file(f).map_err(input_error)?),
+            None => None,
+        };
+        Ok(Loaded {
+            description,
+            actuators_file,
+            actuators,
+        })
+    }
+
+    /// Reads everything and builds the chain model.
+    pub fn model(&self) -> Result<(Loaded, Model)> {
+        let loaded = self.load()?;
+        let model = loaded.model(self.tip.clone(), self.locks.clone())?;
+        Ok((loaded, model))
+    }
+}
+
+impl Loaded {
+    /// Builds the chain to `tip` with `locks`.
+    pub fn model(&self, tip: Option<String>, locks: Vec<(String, f64)>) -> Result<Model> {
+        self.description
+            .build_model(&ChainOptions {
+                tip,
+                locks,
+                actuators: self.actuators.clone(),
+            })
+            .map_err(input_error)
+    }
+}
+
+/// Marks an error as bad input (exit code 2).
+#[derive(Debug)]
+pub struct InputError(pub String);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for InputError {}
+
+/// Wraps a library error as bad input.
+pub fn input_error(e: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(InputError(e.to_string()))
+}
+
+/// Fails with bad input.
+pub fn bad_input<T>(msg: impl Into<String>) -> Result<T> {
+    Err(anyhow::Error::new(InputError(msg.into())))
+}
+
+/// Reads a JSON file of configurations: a list of `{"q": [...], "qd": [...]}` (qd optional).
+pub fn read_configs(path: &Path, n: usize) -> Result<Vec<(Vec<f64>, Vec<f64>)>> {
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Config {
+        q: Vec<f64>,
+        #[serde(default)]
+        qd: Option<Vec<f64>>,
+    }
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read {}", path.display()))
+        .map_err(input_error)?;
+    let list: Vec<Config> = serde_json::from_str(&text).map_err(|e| {
+        input_error(format!(
+            "{}, line {}: {e} (expected a JSON list of {{\"q\": [...], \"qd\": [...]}})",
+            path.display(),
+            e.line()
+        ))
+    })?;
+    let mut out = Vec::with_capacity(list.len());
+    for (k, c) in list.into_iter().enumerate() {
+        let qd = c.qd.unwrap_or_else(|| vec![0.0; n]);
+        if c.q.len() != n || qd.len() != n {
+            return bad_input(format!(
+                "{}: configuration {k} has {} q and {} qd values; the chain has {n} joints",
+                path.display(),
+                c.q.len(),
+                qd.len()
+            ));
+        }
+        out.push((c.q, qd));
+    }
+    if out.is_empty() {
+        bail!(InputError(format!("{}: no configuration", path.display())));
+    }
+    Ok(out)
+}

@@ -1,0 +1,335 @@
+//! Mergeable accumulators: weighted moments (West/Welford, Chan merge), compensated sums and
+//! a weighted relative-error quantile sketch (DDSketch).
+
+/// Neumaier-compensated sum.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Sum {
+    s: f64,
+    c: f64,
+}
+
+impl Sum {
+    #[inline]
+    pub(crate) fn add(&mut self, x: f64) {
+        let t = self.s + x;
+        if self.s.abs() >= x.abs() {
+            self.c += (self.s - t) + x;
+        } else {
+            self.c += (x - t) + self.s;
+        }
+        self.s = t;
+    }
+
+    pub(crate) fn merge(&mut self, o: &Sum) {
+        self.add(o.s);
+        self.c += o.c;
+    }
+
+    pub(crate) fn value(&self) -> f64 {
+        self.s + self.c
+    }
+}
+
+/// Weighted mean and sum of squared deviations, updated one sample at a time (West 1979) and
+/// merged pairwise (Chan, Golub, LeVeque 1979).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Moments {
+    pub(crate) w: f64,
+    pub(crate) mean: f64,
+    /// `Σ a_j (x_j − mean)²`.
+    pub(crate) m2: f64,
+}
+
+impl Moments {
+    #[inline]
+    pub(crate) fn push(&mut self, a: f64, x: f64) {
+        self.w += a;
+        let d = x - self.mean;
+        self.mean += d * (a / self.w);
+        self.m2 += a * d * (x - self.mean);
+    }
+
+    pub(crate) fn merge(&mut self, o: &Moments) {
+        if o.w == 0.0 {
+            return;
+        }
+        if self.w == 0.0 {
+            *self = *o;
+            return;
+        }
+        let w = self.w + o.w;
+        let d = o.mean - self.mean;
+        self.mean += d * (o.w / w);
+        self.m2 += o.m2 + d * d * (self.w * (o.w / w));
+        self.w = w;
+    }
+}
+
+/// Dense store of bucket weights, bucket `offset + k` at position `k`.
+#[derive(Debug, Clone, Default)]
+struct Store {
+    offset: i32,
+    bins: Vec<f64>,
+}
+
+impl Store {
+    fn ensure(&mut self, lo: i32, hi: i32) {
+        if self.bins.is_empty() {
+            self.offset = lo;
+            self.bins.resize((hi - lo + 1) as usize, 0.0);
+            return;
+        }
+        if lo < self.offset {
+            let grow = (self.offset - lo) as usize;
+            self.bins.splice(0..0, std::iter::repeat_n(0.0, grow));
+            self.offset = lo;
+        }
+        let top = self.offset + self.bins.len() as i32 - 1;
+        if hi > top {
+            self.bins.resize(self.bins.len() + (hi - top) as usize, 0.0);
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, idx: i32, a: f64, max_bins: usize) {
+        if self.bins.is_empty() || idx < self.offset || idx >= self.offset + self.bins.len() as i32
+        {
+            self.ensure(idx, idx);
+            self.collapse(max_bins);
+        }
+        let k = (idx.max(self.offset) - self.offset) as usize;
+        self.bins[k] += a;
+    }
+
+    fn merge(&mut self, o: &Store, max_bins: usize) {
+        if o.bins.is_empty() {
+            return;
+        }
+        self.ensure(o.offset, o.offset + o.bins.len() as i32 - 1);
+        let shift = (o.offset - self.offset) as usize;
+        for (k, &b) in o.bins.iter().enumerate() {
+            self.bins[shift + k] += b;
+        }
+        self.collapse(max_bins);
+    }
+
+    /// Folds the lowest buckets into one so that at most `max_bins` remain (only the
+    /// smallest magnitudes lose accuracy).
+    fn collapse(&mut self, max_bins: usize) {
+        if self.bins.len() <= max_bins {
+            return;
+        }
+        let excess = self.bins.len() - max_bins;
+        let folded: f64 = self.bins[..=excess].iter().sum();
+        self.bins.drain(..excess);
+        self.bins[0] = folded;
+        self.offset += excess as i32;
+    }
+}
+
+/// Weighted DDSketch (Masson, Rim, Lee 2019): value `x > 0` goes to bucket
+/// `i = ⌈ln x / ln γ⌉` covering `(γ^{i−1}, γ^i]`, negatives likewise by `|x|`, exact zeros
+/// (and `|x| <` [`f64::MIN_POSITIVE`]) to a zero bucket; each bucket sums the weights. A
+/// quantile is answered by the representative `2γ^i/(γ+1)` of the bucket where the
+/// cumulative weight reaches `p · W`, which is within relative error `α = (γ−1)/(γ+1)` of
+/// the weighted lower `p`-quantile of the samples (unless buckets were collapsed, see
+/// [`Store::collapse`]). Merging adds buckets: with a fixed merge order the result is
+/// deterministic.
+#[derive(Debug, Clone)]
+pub(crate) struct Sketch {
+    inv_ln_gamma: f64,
+    gamma: f64,
+    max_bins: usize,
+    pos: Store,
+    neg: Store,
+    zero: f64,
+}
+
+/// Bucket limit per sign: at α = 0.5 % it spans a factor of about 1e71.
+pub(crate) const SKETCH_MAX_BINS: usize = 1 << 14;
+
+impl Sketch {
+    pub(crate) fn new(alpha: f64) -> Self {
+        let gamma = (1.0 + alpha) / (1.0 - alpha);
+        Self {
+            inv_ln_gamma: 1.0 / gamma.ln(),
+            gamma,
+            max_bins: SKETCH_MAX_BINS,
+            pos: Store::default(),
+            neg: Store::default(),
+            zero: 0.0,
+        }
+    }
+
+    #[inline]
+    fn index(&self, m: f64) -> i32 {
+        (m.ln() * self.inv_ln_gamma).ceil() as i32
+    }
+
+    #[inline]
+    pub(crate) fn add(&mut self, x: f64, a: f64) {
+        let m = x.abs();
+        if m < f64::MIN_POSITIVE {
+            self.zero += a;
+        } else if x > 0.0 {
+            let i = self.index(m);
+            self.pos.add(i, a, self.max_bins);
+        } else {
+            let i = self.index(m);
+            self.neg.add(i, a, self.max_bins);
+        }
+    }
+
+    pub(crate) fn merge(&mut self, o: &Sketch) {
+        self.pos.merge(&o.pos, self.max_bins);
+        self.neg.merge(&o.neg, self.max_bins);
+        self.zero += o.zero;
+    }
+
+    fn value(&self, i: i32) -> f64 {
+        2.0 * self.gamma.powi(i) / (self.gamma + 1.0)
+    }
+
+    /// Weighted lower `p`-quantile estimate, NaN when empty.
+    pub(crate) fn quantile(&self, p: f64) -> f64 {
+        let total: f64 =
+            self.neg.bins.iter().sum::<f64>() + self.zero + self.pos.bins.iter().sum::<f64>();
+        if total <= 0.0 {
+            return f64::NAN;
+        }
+        let rank = p * total;
+        let mut cum = 0.0;
+        let mut last = f64::NAN;
+        for (k, &b) in self.neg.bins.iter().enumerate().rev() {
+            if b > 0.0 {
+                cum += b;
+                last = -self.value(self.neg.offset + k as i32);
+                if cum >= rank {
+                    return last;
+                }
+            }
+        }
+        if self.zero > 0.0 {
+            cum += self.zero;
+            last = 0.0;
+            if cum >= rank {
+                return last;
+            }
+        }
+        for (k, &b) in self.pos.bins.iter().enumerate() {
+            if b > 0.0 {
+                cum += b;
+                last = self.value(self.pos.offset + k as i32);
+                if cum >= rank {
+                    return last;
+                }
+            }
+        }
+        last
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Weighted lower p-quantile: smallest x with cumulative weight >= p W.
+    fn exact_quantile(v: &[(f64, f64)], p: f64) -> f64 {
+        let mut s = v.to_vec();
+        s.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let total: f64 = s.iter().map(|x| x.1).sum();
+        let mut cum = 0.0;
+        for &(x, a) in &s {
+            cum += a;
+            if cum >= p * total {
+                return x;
+            }
+        }
+        s.last().unwrap().0
+    }
+
+    proptest! {
+        #[test]
+        fn sketch_relative_accuracy(
+            vals in proptest::collection::vec((-1e6f64..1e6, 1e-3f64..10.0, 0u8..10), 1..400),
+            p in 0.0f64..=1.0,
+            split in 1usize..50,
+        ) {
+            // Mix of magnitudes, signs and exact zeros.
+            let v: Vec<(f64, f64)> = vals
+                .iter()
+                .map(|&(x, a, z)| (if z == 0 { 0.0 } else { x * 10f64.powi(i32::from(z) - 5) }, a))
+                .collect();
+            let alpha = 0.005;
+            let mut total = Sketch::new(alpha);
+            for part in v.chunks(split) {
+                let mut s = Sketch::new(alpha);
+                for &(x, a) in part {
+                    s.add(x, a);
+                }
+                total.merge(&s);
+            }
+            let exact = exact_quantile(&v, p);
+            let est = total.quantile(p);
+            // Ties at a bucket boundary are the only way to pick a neighbouring sample: skip
+            // cases where the exact rank sits (to rounding) on a cumulative boundary.
+            let mut s = v.clone();
+            s.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let tot: f64 = s.iter().map(|x| x.1).sum();
+            let mut cum = 0.0;
+            let near_tie = s.iter().any(|x| { cum += x.1; (cum - p * tot).abs() < 1e-9 * tot });
+            if !near_tie {
+                prop_assert!((est - exact).abs() <= alpha * exact.abs() * (1.0 + 1e-9),
+                    "p {p}: est {est} exact {exact}");
+            }
+        }
+
+        #[test]
+        fn moments_merge_matches_two_pass(
+            vals in proptest::collection::vec((-1e3f64..1e3, 1e-3f64..10.0), 2..200),
+            split in 1usize..60,
+        ) {
+            let mut m = Moments::default();
+            for part in vals.chunks(split) {
+                let mut c = Moments::default();
+                for &(x, a) in part {
+                    c.push(a, x);
+                }
+                m.merge(&c);
+            }
+            let w: f64 = vals.iter().map(|v| v.1).sum();
+            let mean = vals.iter().map(|v| v.0 * v.1).sum::<f64>() / w;
+            let m2: f64 = vals.iter().map(|v| v.1 * (v.0 - mean).powi(2)).sum();
+            prop_assert!((m.w - w).abs() <= 1e-12 * w);
+            prop_assert!((m.mean - mean).abs() <= 1e-9 * (1.0 + mean.abs()));
+            prop_assert!((m.m2 - m2).abs() <= 1e-8 * (1.0 + m2));
+        }
+    }
+
+    #[test]
+    fn compensated_sum() {
+        let mut s = Sum::default();
+        s.add(1e16);
+        for _ in 0..1000 {
+            s.add(1.0);
+        }
+        s.add(-1e16);
+        assert_eq!(s.value(), 1000.0);
+    }
+
+    #[test]
+    fn store_collapse_keeps_weight() {
+        let mut s = Sketch::new(0.01);
+        s.max_bins = 16;
+        for i in 0..100 {
+            s.add(1.1f64.powi(i), 1.0);
+        }
+        let total: f64 = s.pos.bins.iter().sum();
+        assert_eq!(total, 100.0);
+        assert!(s.pos.bins.len() <= 16);
+        // High quantiles stay accurate.
+        let top = 1.1f64.powi(99);
+        assert!((s.quantile(1.0) - top).abs() <= 0.01 * top);
+    }
+}

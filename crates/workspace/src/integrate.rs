@@ -1,0 +1,645 @@
+//! The parallel, deterministic integrator.
+
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::accum::{Moments, Sketch, Sum};
+use crate::domain::{Domain, DroppedDim};
+use crate::error::{Error, Result};
+use crate::integrand::Integrand;
+use crate::sampler::{PointGen, Sampler};
+use crate::weight::Weight;
+
+/// Default number of samples per chunk (the unit of work, of reduction and of the
+/// cancellation / progress checks).
+pub const DEFAULT_CHUNK_SIZE: usize = 4096;
+
+/// Progress callback: `(samples done, samples total)`, called once per finished chunk from
+/// whichever worker finished it (so calls may arrive out of order; `done` is monotone in
+/// real time only up to that race).
+pub type ProgressFn<'a> = &'a (dyn Fn(u64, u64) + Sync);
+
+/// Options of [`integrate`]. `Options::default()` is: current rayon pool, no cancellation,
+/// no progress, 1 replicate, no extra quantiles (the median is always reported), quantile
+/// accuracy 0.5 %, chunks of [`DEFAULT_CHUNK_SIZE`].
+#[derive(Clone)]
+pub struct Options<'a> {
+    /// Number of worker threads: `Some(t)` builds a local rayon pool of `t` threads for this
+    /// call (`t = 0`: rayon's default). Ignored when [`Options::pool`] is set. `None`: the
+    /// current (global) pool. The result does not depend on it, bit for bit.
+    pub threads: Option<usize>,
+    /// An existing pool to run in (avoids building one per call, e.g. inside an optimizer).
+    pub pool: Option<&'a rayon::ThreadPool>,
+    /// Cancellation flag, checked before each chunk: once set, the result is the reduction
+    /// of the longest prefix of completed chunks and [`Stats::partial`] is `true`.
+    pub cancel: Option<&'a AtomicBool>,
+    /// Progress callback, called per finished chunk.
+    pub progress: Option<ProgressFn<'a>>,
+    /// Number of independent replicates for the error estimate, `K >= 1` (see
+    /// [`ErrorMethod`]): Sobol: `K` independent scrambles of `n` points each; Monte Carlo: `K`
+    /// independent streams of `n` points each; the statistics pool all `K·n` points.
+    /// Gauss-Legendre: `K >= 2` asks for one extra pass at order `n − 1`.
+    pub replicates: usize,
+    /// Extra weighted quantile levels in `[0, 1]` to report per metric (the median is always
+    /// reported).
+    pub quantiles: Vec<f64>,
+    /// Relative accuracy `α` of the quantiles, in `(0, 0.5]` (default 0.005).
+    pub quantile_accuracy: f64,
+    /// Samples per chunk, `>= 1`. Part of the definition of the result: the bits of the
+    /// result depend on it (not on the thread count).
+    pub chunk_size: usize,
+}
+
+impl Default for Options<'_> {
+    fn default() -> Self {
+        Self {
+            threads: None,
+            pool: None,
+            cancel: None,
+            progress: None,
+            replicates: 1,
+            quantiles: Vec::new(),
+            quantile_accuracy: 0.005,
+            chunk_size: DEFAULT_CHUNK_SIZE,
+        }
+    }
+}
+
+impl std::fmt::Debug for Options<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Options")
+            .field("threads", &self.threads)
+            .field("pool", &self.pool.map(|p| p.current_num_threads()))
+            .field("cancel", &self.cancel)
+            .field("progress", &self.progress.is_some())
+            .field("replicates", &self.replicates)
+            .field("quantiles", &self.quantiles)
+            .field("quantile_accuracy", &self.quantile_accuracy)
+            .field("chunk_size", &self.chunk_size)
+            .finish()
+    }
+}
+
+/// How [`MetricStats::error`] was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum ErrorMethod {
+    /// No estimate (Sobol with one replicate, Gauss-Legendre without the extra pass, or too
+    /// few samples).
+    None,
+    /// `K` independent replicates: `error = s_K / √K`, with `s_K` the sample standard
+    /// deviation (denominator `K − 1`) of the `K` replicate means.
+    Replicates {
+        /// Number of replicates used.
+        k: usize,
+    },
+    /// Monte Carlo with one replicate: delta-method standard error of the ratio estimator,
+    /// `√(Σ a_j² (C_j − mean)²) / Σ a_j` with `a_j` the sample weights.
+    SampleVariance,
+    /// Gauss-Legendre: `|mean_n − mean_{n−1}|` against the rule of one order lower (an
+    /// estimate of the lower rule's error, hence conservative).
+    LowerOrder {
+        /// The lower order used.
+        order: usize,
+    },
+}
+
+/// A weighted quantile of one metric.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Quantile {
+    /// Level in `[0, 1]`.
+    pub p: f64,
+    /// Value (unit of the metric), within relative error [`Stats::quantile_accuracy`] of the
+    /// weighted lower `p`-quantile of the samples.
+    pub value: f64,
+}
+
+/// Statistics of one metric `C` over the samples with `w > 0` (unit of the metric unless
+/// said otherwise). NaN when no sample has `w > 0` (only possible for a partial result).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MetricStats {
+    /// Name from [`Integrand::metric_names`].
+    pub name: String,
+    /// Weighted mean `∫ C w dq / ∫ w dq` (estimated by `Σ a_j C_j / Σ a_j`, `a_j` = point
+    /// weight times `w(q_j)`).
+    pub mean: f64,
+    /// Smallest value over the samples with `w > 0`.
+    pub min: f64,
+    /// Largest value over the samples with `w > 0`.
+    pub max: f64,
+    /// Weighted standard deviation over the workspace, `√(∫ (C − mean)² w dq / ∫ w dq)`
+    /// (spread of the metric, not the error of the mean).
+    pub std: f64,
+    /// Coefficient of variation `std / |mean|` (dimensionless).
+    pub cv: f64,
+    /// Weighted median (see [`Quantile::value`] for its accuracy).
+    pub median: f64,
+    /// The weighted quantiles asked for in [`Options::quantiles`], in that order.
+    pub quantiles: Vec<Quantile>,
+    /// Error estimate (one standard error) of [`MetricStats::mean`], see
+    /// [`Stats::error_method`].
+    pub error: Option<f64>,
+}
+
+/// Result of [`integrate`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stats {
+    /// One entry per metric, in the integrand's order.
+    pub metrics: Vec<MetricStats>,
+    /// `∫ w dq` over the free dimensions (unit: product of their units, e.g. rad^d).
+    pub total_weight: f64,
+    /// Measure of the free sub-box, `Π (upper_i − lower_i)` over free dimensions.
+    pub volume: f64,
+    /// `total_weight / volume`: the weighted fraction of the box (dimensionless).
+    pub mean_weight: f64,
+    /// Samples requested in the main pass (`K · n`, or `order^d`).
+    pub n_requested: u64,
+    /// Samples evaluated in the main pass.
+    pub n_samples: u64,
+    /// Samples with `w > 0` that entered the statistics.
+    pub n_positive: u64,
+    /// Samples with `w = 0` (outside the weighted region; their values are ignored).
+    pub n_zero_weight: u64,
+    /// Samples with `w > 0` but [`crate::SampleInfo::valid`] `== false` (excluded).
+    pub n_invalid: u64,
+    /// Valid samples with `w > 0` and a non-finite metric value (excluded).
+    pub n_nonfinite: u64,
+    /// Samples whose weight was not a finite number `>= 0` (NaN conditioning, task-space
+    /// factor outside `[0, 1]`; excluded).
+    pub n_bad_weight: u64,
+    /// `n_invalid + n_nonfinite + n_bad_weight`.
+    pub n_excluded: u64,
+    /// Dimensions integrated out, with their values.
+    pub dropped: Vec<DroppedDim>,
+    /// Dimensions sampled.
+    pub free_dims: Vec<usize>,
+    /// `true` when the run was cancelled: only the first `n_samples` (in chunk order) were
+    /// reduced (for Gauss-Legendre with the extra pass, also when that pass was cut, in
+    /// which case the error is `None`).
+    pub partial: bool,
+    /// The sampler used.
+    pub sampler: Sampler,
+    /// Replicates of the main pass (1 for Gauss-Legendre).
+    pub replicates: usize,
+    /// How the error estimates were obtained.
+    pub error_method: ErrorMethod,
+    /// Relative accuracy `α` of the quantiles.
+    pub quantile_accuracy: f64,
+}
+
+impl Stats {
+    /// The statistics of the metric called `name`.
+    pub fn metric(&self, name: &str) -> Option<&MetricStats> {
+        self.metrics.iter().find(|m| m.name == name)
+    }
+}
+
+#[derive(Debug, Clone)]
+struct MetricAcc {
+    mom: Moments,
+    /// Moments with weights `a²`, for the delta-method variance.
+    mom_sq: Moments,
+    min: f64,
+    max: f64,
+    sketch: Sketch,
+}
+
+impl MetricAcc {
+    fn new(alpha: f64) -> Self {
+        Self {
+            mom: Moments::default(),
+            mom_sq: Moments::default(),
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            sketch: Sketch::new(alpha),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, a: f64, x: f64, squared: bool) {
+        self.mom.push(a, x);
+        if squared {
+            self.mom_sq.push(a * a, x);
+        }
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+        self.sketch.add(x, a);
+    }
+
+    fn merge(&mut self, o: &Self) {
+        self.mom.merge(&o.mom);
+        self.mom_sq.merge(&o.mom_sq);
+        self.min = self.min.min(o.min);
+        self.max = self.max.max(o.max);
+        self.sketch.merge(&o.sketch);
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Acc {
+    n: u64,
+    n_zero: u64,
+    n_invalid: u64,
+    n_nonfinite: u64,
+    n_bad_weight: u64,
+    n_positive: u64,
+    weight: Sum,
+    metrics: Vec<MetricAcc>,
+}
+
+impl Acc {
+    fn new(m: usize, alpha: f64) -> Self {
+        Self {
+            n: 0,
+            n_zero: 0,
+            n_invalid: 0,
+            n_nonfinite: 0,
+            n_bad_weight: 0,
+            n_positive: 0,
+            weight: Sum::default(),
+            metrics: vec![MetricAcc::new(alpha); m],
+        }
+    }
+
+    fn merge(&mut self, o: &Self) {
+        self.n += o.n;
+        self.n_zero += o.n_zero;
+        self.n_invalid += o.n_invalid;
+        self.n_nonfinite += o.n_nonfinite;
+        self.n_bad_weight += o.n_bad_weight;
+        self.n_positive += o.n_positive;
+        self.weight.merge(&o.weight);
+        for (a, b) in self.metrics.iter_mut().zip(&o.metrics) {
+            a.merge(b);
+        }
+    }
+}
+
+struct Worker<S> {
+    scratch: S,
+    q: Vec<f64>,
+    u: Vec<f64>,
+    out: Vec<f64>,
+}
+
+/// Everything one pass (one point set, possibly several replicates) needs.
+struct Pass<'p, I> {
+    domain: &'p Domain,
+    weight: &'p Weight,
+    integrand: &'p I,
+    opts: &'p Options<'p>,
+    gens: Vec<PointGen>,
+    n: u64,
+    chunks_per_rep: u64,
+    free: Vec<usize>,
+    lo: Vec<f64>,
+    width: Vec<f64>,
+    volume: f64,
+    m: usize,
+    /// Whether to accumulate the `a²`-weighted moments (Monte Carlo, one replicate).
+    need_sq: bool,
+    done: &'p AtomicU64,
+    progress_total: u64,
+}
+
+struct PassResult {
+    acc: Acc,
+    reps: Vec<Vec<Moments>>,
+    partial: bool,
+}
+
+impl<I: Integrand> Pass<'_, I> {
+    fn worker(&self) -> Worker<I::Scratch> {
+        let mut q = self.domain.lower().to_vec();
+        for d in self.domain.dropped() {
+            q[d.index] = d.value;
+        }
+        Worker {
+            scratch: self.integrand.scratch(),
+            q,
+            u: vec![0.0; self.free.len()],
+            out: vec![f64::NAN; self.m],
+        }
+    }
+
+    fn chunk(&self, st: &mut Worker<I::Scratch>, ci: u64) -> Option<(usize, Acc)> {
+        if self.opts.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return None;
+        }
+        let k = (ci / self.chunks_per_rep) as usize;
+        let c = ci % self.chunks_per_rep;
+        let cs = self.opts.chunk_size as u64;
+        let start = c * cs;
+        let end = (start + cs).min(self.n);
+        let gen = &self.gens[k];
+        let mut acc = Acc::new(self.m, self.opts.quantile_accuracy);
+        let Worker { scratch, q, u, out } = st;
+        for i in start..end {
+            let rho = gen.point(i, u);
+            for (j, &d) in self.free.iter().enumerate() {
+                q[d] = self.lo[j] + self.width[j] * u[j];
+            }
+            out.fill(f64::NAN);
+            let info = self.integrand.eval(q, scratch, out);
+            acc.n += 1;
+            let w = self.weight.eval(self.domain, q, &info);
+            if w == 0.0 {
+                acc.n_zero += 1;
+                continue;
+            }
+            if !(w.is_finite() && w > 0.0) {
+                acc.n_bad_weight += 1;
+                continue;
+            }
+            if !info.valid {
+                acc.n_invalid += 1;
+                continue;
+            }
+            if !out.iter().all(|x| x.is_finite()) {
+                acc.n_nonfinite += 1;
+                continue;
+            }
+            let a = self.volume * rho * w;
+            acc.n_positive += 1;
+            acc.weight.add(a);
+            for (ma, &x) in acc.metrics.iter_mut().zip(out.iter()) {
+                ma.push(a, x, self.need_sq);
+            }
+        }
+        if let Some(p) = self.opts.progress {
+            let d = self.done.fetch_add(end - start, Ordering::Relaxed) + (end - start);
+            p(d, self.progress_total);
+        }
+        Some((k, acc))
+    }
+
+    fn run(&self) -> PassResult {
+        let alpha = self.opts.quantile_accuracy;
+        let mut acc = Acc::new(self.m, alpha);
+        let mut reps = vec![vec![Moments::default(); self.m]; self.gens.len()];
+        let total = self.chunks_per_rep * self.gens.len() as u64;
+        // Chunks are computed in parallel waves and folded strictly in chunk order, so the
+        // result is independent of the thread count and memory holds one wave only.
+        let wave = (rayon::current_num_threads() as u64 * 4).max(8);
+        let mut start = 0;
+        let mut partial = false;
+        while start < total && !partial {
+            let end = (start + wave).min(total);
+            let results: Vec<Option<(usize, Acc)>> = (start..end)
+                .into_par_iter()
+                .map_init(|| self.worker(), |st, ci| self.chunk(st, ci))
+                .collect();
+            for r in results {
+                match r {
+                    Some((k, a)) => {
+                        for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
+                            rm.merge(&am.mom);
+                        }
+                        acc.merge(&a);
+                    }
+                    None => {
+                        partial = true;
+                        break;
+                    }
+                }
+            }
+            start = end;
+        }
+        PassResult { acc, reps, partial }
+    }
+}
+
+fn validate_options(o: &Options<'_>) -> Result<()> {
+    if o.replicates == 0 {
+        return Err(Error::InvalidOptions("replicates must be >= 1".into()));
+    }
+    if o.chunk_size == 0 {
+        return Err(Error::InvalidOptions("chunk_size must be >= 1".into()));
+    }
+    if !(o.quantile_accuracy > 0.0 && o.quantile_accuracy <= 0.5) {
+        return Err(Error::InvalidOptions(format!(
+            "quantile_accuracy {} is not in (0, 0.5]",
+            o.quantile_accuracy
+        )));
+    }
+    if let Some(p) = o.quantiles.iter().find(|p| !(0.0..=1.0).contains(*p)) {
+        return Err(Error::InvalidOptions(format!(
+            "quantile level {p} is not in [0, 1]"
+        )));
+    }
+    Ok(())
+}
+
+/// Integrates the metrics of `integrand` over `domain` with weight `weight`, sampled by
+/// `sampler`: for each metric `C`, the weighted mean `∫ C w dq / ∫ w dq` and its spread,
+/// extremes, quantiles and error estimate (see [`Stats`]).
+///
+/// Integrated-out dimensions of `domain` are not sampled (the integrand sees their fixed
+/// value). Samples are generated and evaluated in chunks of [`Options::chunk_size`] in
+/// parallel (one integrand scratch per worker task), each chunk reduced into its own
+/// accumulator, and the accumulators folded in chunk order: the result is bit-for-bit the
+/// same for any number of threads, and memory does not grow with the number of samples.
+/// The points are a pure function of (sampler, domain, replicates), so repeated calls use
+/// the same points.
+///
+/// # Errors
+/// Setup errors (see [`Error`]) before any evaluation; [`Error::ZeroWeight`] when a complete
+/// run has no sample with `w > 0` that entered the statistics.
+pub fn integrate<I: Integrand>(
+    domain: &Domain,
+    weight: &Weight,
+    sampler: &Sampler,
+    integrand: &I,
+    options: &Options<'_>,
+) -> Result<Stats> {
+    validate_options(options)?;
+    weight.validate(domain)?;
+    let free = domain.free_dims();
+    if free.is_empty() {
+        return Err(Error::NoFreeDimensions);
+    }
+    let n = sampler.points(free.len())?;
+    let names = integrand.metric_names();
+    if names.is_empty() {
+        return Err(Error::NoMetrics);
+    }
+    let run = || integrate_in_pool(domain, weight, sampler, integrand, options, &free, n, names);
+    if let Some(pool) = options.pool {
+        pool.install(run)
+    } else if let Some(t) = options.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| Error::ThreadPool(e.to_string()))?
+            .install(run)
+    } else {
+        run()
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn integrate_in_pool<I: Integrand>(
+    domain: &Domain,
+    weight: &Weight,
+    sampler: &Sampler,
+    integrand: &I,
+    opts: &Options<'_>,
+    free: &[usize],
+    n: u64,
+    names: Vec<String>,
+) -> Result<Stats> {
+    let d = free.len();
+    let is_gauss = matches!(sampler, Sampler::GaussLegendre { .. });
+    let k_main = if is_gauss { 1 } else { opts.replicates };
+    // Gauss-Legendre error pass at order n − 1.
+    let lower_order = match *sampler {
+        Sampler::GaussLegendre { order } if opts.replicates >= 2 && order >= 2 => Some(order - 1),
+        _ => None,
+    };
+    let n_lower = match lower_order {
+        Some(o) => Sampler::gauss_legendre(o).points(d)?,
+        None => 0,
+    };
+    let n_requested = n * k_main as u64;
+    let done = AtomicU64::new(0);
+    let progress_total = n_requested + n_lower;
+    let lo: Vec<f64> = free.iter().map(|&i| domain.lower()[i]).collect();
+    let width: Vec<f64> = free
+        .iter()
+        .map(|&i| domain.upper()[i] - domain.lower()[i])
+        .collect();
+    let volume = domain.free_volume();
+    let cs = opts.chunk_size as u64;
+    let make_pass = |s: &Sampler, k: usize, n: u64| -> Result<Pass<'_, I>> {
+        Ok(Pass {
+            domain,
+            weight,
+            integrand,
+            opts,
+            gens: (0..k as u64)
+                .map(|r| PointGen::new(s, d, n, r))
+                .collect::<Result<_>>()?,
+            n,
+            chunks_per_rep: n.div_ceil(cs),
+            free: free.to_vec(),
+            lo: lo.clone(),
+            width: width.clone(),
+            volume,
+            m: names.len(),
+            need_sq: matches!(s, Sampler::MonteCarlo { .. }) && k == 1,
+            done: &done,
+            progress_total,
+        })
+    };
+
+    let main = make_pass(sampler, k_main, n)?.run();
+    let mut partial = main.partial;
+    let acc = &main.acc;
+
+    let mut error_method = ErrorMethod::None;
+    let mut errors: Vec<Option<f64>> = vec![None; names.len()];
+    if let Some(order) = lower_order {
+        if !partial {
+            let low = make_pass(&Sampler::gauss_legendre(order), 1, n_lower)?.run();
+            if low.partial {
+                partial = true;
+            } else if low.acc.n_positive > 0 {
+                error_method = ErrorMethod::LowerOrder { order };
+                for (e, (a, b)) in errors
+                    .iter_mut()
+                    .zip(acc.metrics.iter().zip(&low.acc.metrics))
+                {
+                    *e = Some((a.mom.mean - b.mom.mean).abs());
+                }
+            }
+        }
+    } else if !is_gauss && k_main >= 2 {
+        let used: Vec<&Vec<Moments>> = main
+            .reps
+            .iter()
+            .filter(|r| r.first().is_some_and(|m| m.w > 0.0))
+            .collect();
+        let k = used.len();
+        if k >= 2 {
+            error_method = ErrorMethod::Replicates { k };
+            for (j, e) in errors.iter_mut().enumerate() {
+                let mut s = Moments::default();
+                for r in &used {
+                    s.push(1.0, r[j].mean);
+                }
+                *e = Some((s.m2 / (k as f64 - 1.0)).sqrt() / (k as f64).sqrt());
+            }
+        }
+    } else if matches!(sampler, Sampler::MonteCarlo { .. }) && acc.n_positive >= 2 {
+        error_method = ErrorMethod::SampleVariance;
+        for (e, m) in errors.iter_mut().zip(&acc.metrics) {
+            let dm = m.mom_sq.mean - m.mom.mean;
+            let s2 = m.mom_sq.m2 + m.mom_sq.w * dm * dm;
+            *e = Some(s2.max(0.0).sqrt() / m.mom.w);
+        }
+    }
+
+    let n_excluded = acc.n_invalid + acc.n_nonfinite + acc.n_bad_weight;
+    if !partial && acc.n_positive == 0 {
+        return Err(Error::ZeroWeight {
+            n_samples: acc.n,
+            n_excluded,
+        });
+    }
+    let total_weight = acc.weight.value();
+    let metrics = names
+        .into_iter()
+        .zip(&acc.metrics)
+        .zip(errors)
+        .map(|((name, m), error)| {
+            let empty = acc.n_positive == 0;
+            let nan_if = |x: f64| if empty { f64::NAN } else { x };
+            let q = |p: f64| {
+                if empty {
+                    f64::NAN
+                } else {
+                    m.sketch.quantile(p).clamp(m.min, m.max)
+                }
+            };
+            let std = nan_if((m.mom.m2 / m.mom.w).max(0.0).sqrt());
+            let mean = nan_if(m.mom.mean);
+            MetricStats {
+                name,
+                mean,
+                min: nan_if(m.min),
+                max: nan_if(m.max),
+                std,
+                cv: std / mean.abs(),
+                median: q(0.5),
+                quantiles: opts
+                    .quantiles
+                    .iter()
+                    .map(|&p| Quantile { p, value: q(p) })
+                    .collect(),
+                error,
+            }
+        })
+        .collect();
+    Ok(Stats {
+        metrics,
+        total_weight,
+        volume,
+        mean_weight: total_weight / volume,
+        n_requested,
+        n_samples: acc.n,
+        n_positive: acc.n_positive,
+        n_zero_weight: acc.n_zero,
+        n_invalid: acc.n_invalid,
+        n_nonfinite: acc.n_nonfinite,
+        n_bad_weight: acc.n_bad_weight,
+        n_excluded,
+        dropped: domain.dropped(),
+        free_dims: free.to_vec(),
+        partial,
+        sampler: *sampler,
+        replicates: k_main,
+        error_method,
+        quantile_accuracy: opts.quantile_accuracy,
+    })
+}

@@ -1,0 +1,56 @@
+//! Robot-agnostic weighted workspace integrator (SPEC §4, §5).
+//!
+//! Computes, for each metric `C_k(q)` of a user-supplied [`Integrand`], the weighted mean
+//! over a box of configurations
+//!
+//! `mean_k = ∫_Dq C_k(q) w(q) dq / ∫_Dq w(q) dq`
+//!
+//! together with its spread (weighted std, std/mean), extremes, weighted quantiles and an
+//! error estimate. The crate knows nothing about robots: the integrand returns the metric
+//! values and the conditioning `r(q) = σ_min(J)/σ_max(J)` that the [`Weight`] needs.
+//!
+//! * [`Domain`]: the box, with dimensions that may be integrated out (held fixed, not
+//!   sampled, reported in [`Stats::dropped`]).
+//! * [`Weight`]: `w(q) = Π_i s(d_i/δ_i) · s((r − r_lo)/(r_hi − r_lo)) · extra_weight`.
+//! * [`Sampler`]: Owen-scrambled Sobol (default), tensor Gauss-Legendre, Monte Carlo; the
+//!   points are a pure function of the sampler parameters (common random numbers).
+//! * [`integrate`]: rayon-parallel, chunked, folded in chunk order, hence bit-for-bit the
+//!   same result for any thread count; constant memory in the number of samples;
+//!   cancellation and progress reporting through [`Options`].
+//!
+//! Quantiles come from a weighted DDSketch: relative accuracy [`Options::quantile_accuracy`]
+//! (default 0.5 %) on the value of the weighted lower quantile of the samples, deterministic
+//! and memory-bounded.
+//!
+//! ```
+//! use artisan_workspace::{integrate, Domain, FnIntegrand, Options, SampleInfo, Sampler, Weight};
+//!
+//! let domain = Domain::new(vec![0.0, 0.0], vec![1.0, 2.0]).unwrap();
+//! let f = FnIntegrand::new(["x+y"], |q: &[f64], out: &mut [f64]| {
+//!     out[0] = q[0] + q[1];
+//!     SampleInfo::default()
+//! });
+//! let stats = integrate(&domain, &Weight::uniform(), &Sampler::sobol(1 << 12), &f,
+//!                       &Options::default()).unwrap();
+//! assert!((stats.metrics[0].mean - 1.5).abs() < 1e-4);
+//! ```
+
+#![warn(missing_docs)]
+
+mod accum;
+mod domain;
+mod error;
+mod integrand;
+mod integrate;
+mod joe_kuo;
+mod sampler;
+mod weight;
+
+pub use domain::{Domain, DroppedDim};
+pub use error::{Error, Result};
+pub use integrand::{FnIntegrand, Integrand, SampleInfo};
+pub use integrate::{
+    integrate, ErrorMethod, MetricStats, Options, ProgressFn, Quantile, Stats, DEFAULT_CHUNK_SIZE,
+};
+pub use sampler::{gauss_legendre, Sampler, Sobol, GAUSS_MAX_ORDER, MAX_POINTS, SOBOL_MAX_DIMS};
+pub use weight::{smoothstep, ConditioningBand, LimitMargin, Weight};

@@ -1,0 +1,386 @@
+//! Sample points: scrambled Sobol, tensor Gauss-Legendre, Monte Carlo.
+//!
+//! Every point is a pure function of (method, number of points, seed, replicate, index,
+//! domain): the same call sees the same points (common random numbers for a design
+//! optimizer), and any chunk of points can be generated independently of the others.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::joe_kuo::JOE_KUO;
+
+/// Largest number of free dimensions of the Sobol sampler (Joe-Kuo `new-joe-kuo-6` table).
+pub const SOBOL_MAX_DIMS: usize = 256;
+/// Largest Gauss-Legendre order per dimension.
+pub const GAUSS_MAX_ORDER: usize = 256;
+/// Largest number of points of one replicate (Sobol: 32-bit indices).
+pub const MAX_POINTS: u64 = 1 << 32;
+
+/// How the free sub-box is sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Sampler {
+    /// Owen-scrambled Sobol points (Joe-Kuo direction numbers, hash-based nested uniform
+    /// scrambling), the first `n` points of the sequence, all weighted `1/n`. Best with `n` a
+    /// power of two. The default.
+    Sobol {
+        /// Points per replicate, `1..=2^32`.
+        n: u64,
+        /// Seed of the scrambling.
+        seed: u64,
+    },
+    /// Tensor Gauss-Legendre rule of `order` nodes per free dimension (`order^d` points);
+    /// exact for polynomials of degree `<= 2·order − 1` in each variable.
+    GaussLegendre {
+        /// Nodes per dimension, `1..=256`.
+        order: usize,
+    },
+    /// Plain Monte Carlo: `n` independent uniform points (SplitMix64, counter-based so that
+    /// every point is directly addressable), all weighted `1/n`.
+    MonteCarlo {
+        /// Points per replicate, `1..=2^32`.
+        n: u64,
+        /// Seed.
+        seed: u64,
+    },
+}
+
+impl Default for Sampler {
+    /// Scrambled Sobol, 4096 points, seed 0.
+    fn default() -> Self {
+        Self::Sobol { n: 4096, seed: 0 }
+    }
+}
+
+impl Sampler {
+    /// Scrambled Sobol with `n` points and seed 0.
+    pub fn sobol(n: u64) -> Self {
+        Self::Sobol { n, seed: 0 }
+    }
+
+    /// Tensor Gauss-Legendre of `order` nodes per dimension.
+    pub fn gauss_legendre(order: usize) -> Self {
+        Self::GaussLegendre { order }
+    }
+
+    /// Monte Carlo with `n` points and the given seed.
+    pub fn monte_carlo(n: u64, seed: u64) -> Self {
+        Self::MonteCarlo { n, seed }
+    }
+
+    /// Number of points of one replicate in `free` dimensions.
+    ///
+    /// # Errors
+    /// [`Error::InvalidSampler`] (zero points, order out of range, more than
+    /// [`MAX_POINTS`] points) or [`Error::TooManyDimensions`] (Sobol beyond
+    /// [`SOBOL_MAX_DIMS`]).
+    pub fn points(&self, free: usize) -> Result<u64> {
+        match *self {
+            Self::Sobol { n, .. } | Self::MonteCarlo { n, .. } => {
+                if n == 0 || n > MAX_POINTS {
+                    return Err(Error::InvalidSampler(format!(
+                        "{n} points is not in 1..=2^32"
+                    )));
+                }
+                if matches!(self, Self::Sobol { .. }) && free > SOBOL_MAX_DIMS {
+                    return Err(Error::TooManyDimensions {
+                        free,
+                        max: SOBOL_MAX_DIMS,
+                    });
+                }
+                Ok(n)
+            }
+            Self::GaussLegendre { order } => {
+                if order == 0 || order > GAUSS_MAX_ORDER {
+                    return Err(Error::InvalidSampler(format!(
+                        "Gauss-Legendre order {order} is not in 1..={GAUSS_MAX_ORDER}"
+                    )));
+                }
+                let total = u32::try_from(free)
+                    .ok()
+                    .and_then(|d| (order as u64).checked_pow(d))
+                    .filter(|&t| t <= MAX_POINTS)
+                    .ok_or_else(|| {
+                        Error::InvalidSampler(format!(
+                            "Gauss-Legendre order {order} in {free} dimensions exceeds 2^32 points"
+                        ))
+                    })?;
+                Ok(total)
+            }
+        }
+    }
+}
+
+const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
+
+/// SplitMix64 finalizer (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+#[inline]
+pub(crate) fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Seed of replicate `k` derived from a user seed (independent streams / scrambles).
+#[inline]
+pub(crate) fn replicate_seed(seed: u64, k: u64) -> u64 {
+    mix64(seed ^ mix64(GOLDEN.wrapping_mul(k.wrapping_add(1))))
+}
+
+/// A (possibly Owen-scrambled) Sobol point set in up to [`SOBOL_MAX_DIMS`] dimensions,
+/// 32-bit resolution, indices `0..2^32`.
+///
+/// Point `i`, dimension `j`: `x = v_j(i) ⊕ …` (direct, non-Gray-code order, so the first `2^m`
+/// points form a `(t, m, s)`-net), then a hash-based nested uniform (Owen) scramble of its
+/// bits (Laine-Karras / Burley's construction with Vegdahl's improved hash), then the
+/// midpoint of its 2^-32 cell: `u = (x + 1/2) · 2^-32 ∈ (0, 1)`.
+#[derive(Debug, Clone)]
+pub struct Sobol {
+    dirs: Vec<[u32; 32]>,
+    scramble: Option<Vec<u32>>,
+}
+
+impl Sobol {
+    /// The unscrambled sequence in `dims` dimensions.
+    ///
+    /// # Errors
+    /// [`Error::TooManyDimensions`].
+    pub fn unscrambled(dims: usize) -> Result<Self> {
+        if dims > SOBOL_MAX_DIMS {
+            return Err(Error::TooManyDimensions {
+                free: dims,
+                max: SOBOL_MAX_DIMS,
+            });
+        }
+        let mut dirs = Vec::with_capacity(dims);
+        for d in 0..dims {
+            let mut v = [0u32; 32];
+            if d == 0 {
+                for (k, vk) in v.iter_mut().enumerate() {
+                    *vk = 1 << (31 - k);
+                }
+            } else {
+                let (a, m) = JOE_KUO[d - 1];
+                let s = m.len();
+                for k in 0..32 {
+                    v[k] = if k < s {
+                        m[k] << (31 - k)
+                    } else {
+                        let mut x = v[k - s] ^ (v[k - s] >> s);
+                        for l in 1..s {
+                            if (a >> (s - 1 - l)) & 1 == 1 {
+                                x ^= v[k - l];
+                            }
+                        }
+                        x
+                    };
+                }
+            }
+            dirs.push(v);
+        }
+        Ok(Self {
+            dirs,
+            scramble: None,
+        })
+    }
+
+    /// The Owen-scrambled sequence in `dims` dimensions; each seed gives an independent
+    /// scramble.
+    ///
+    /// # Errors
+    /// [`Error::TooManyDimensions`].
+    pub fn scrambled(dims: usize, seed: u64) -> Result<Self> {
+        let mut s = Self::unscrambled(dims)?;
+        s.scramble = Some(
+            (0..dims as u64)
+                .map(|j| (mix64(seed ^ mix64(GOLDEN.wrapping_mul(j + 1))) >> 32) as u32)
+                .collect(),
+        );
+        Ok(s)
+    }
+
+    /// Number of dimensions.
+    pub fn dims(&self) -> usize {
+        self.dirs.len()
+    }
+
+    /// The 32-bit integer coordinates of point `index` (length [`Sobol::dims`]).
+    #[inline]
+    pub fn point_u32(&self, index: u32, out: &mut [u32]) {
+        for (j, (v, o)) in self.dirs.iter().zip(out.iter_mut()).enumerate() {
+            let mut x = 0u32;
+            let mut i = index;
+            while i != 0 {
+                let k = i.trailing_zeros();
+                x ^= v[k as usize];
+                i &= i - 1;
+            }
+            if let Some(sc) = &self.scramble {
+                x = owen_scramble(x, sc[j]);
+            }
+            *o = x;
+        }
+    }
+
+    /// Point `index` in `(0, 1)^dims`.
+    #[inline]
+    pub fn point(&self, index: u32, out: &mut [f64]) {
+        for (j, (v, o)) in self.dirs.iter().zip(out.iter_mut()).enumerate() {
+            let mut x = 0u32;
+            let mut i = index;
+            while i != 0 {
+                let k = i.trailing_zeros();
+                x ^= v[k as usize];
+                i &= i - 1;
+            }
+            if let Some(sc) = &self.scramble {
+                x = owen_scramble(x, sc[j]);
+            }
+            *o = (f64::from(x) + 0.5) * (1.0 / 4_294_967_296.0);
+        }
+    }
+}
+
+/// Hash-based approximation of a nested uniform (Owen) scramble of the bits of `x`: in the
+/// bit-reversed word each operation only lets a bit depend on less significant bits, i.e. on
+/// the more significant digits of `x` (Burley 2020, hash of Vegdahl 2021).
+#[inline]
+fn owen_scramble(x: u32, seed: u32) -> u32 {
+    let mut n = x.reverse_bits();
+    n ^= n.wrapping_mul(0x3d20_adea);
+    n = n.wrapping_add(seed);
+    n = n.wrapping_mul((seed >> 16) | 1);
+    n ^= n.wrapping_mul(0x0552_6c56);
+    n ^= n.wrapping_mul(0x53a2_2864);
+    n.reverse_bits()
+}
+
+/// Gauss-Legendre nodes (ascending, in `[-1, 1]`) and weights (summing to 2) of order `n`,
+/// by Newton's method on the three-term recurrence of the Legendre polynomials (start
+/// `cos(π(i + 3/4)/(n + 1/2))`, iterated to machine precision, symmetric pairs enforced).
+///
+/// # Panics
+/// If `n == 0`.
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    assert!(n > 0, "Gauss-Legendre order must be positive");
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    let nf = n as f64;
+    // Legendre P_n(z) and its derivative.
+    let legendre = |z: f64| -> (f64, f64) {
+        let (mut p0, mut p1) = (1.0, z);
+        for k in 2..=n {
+            let kf = k as f64;
+            let p2 = ((2.0 * kf - 1.0) * z * p1 - (kf - 1.0) * p0) / kf;
+            p0 = p1;
+            p1 = p2;
+        }
+        let (pn, pn1) = if n == 1 { (z, 1.0) } else { (p1, p0) };
+        (pn, nf * (z * pn - pn1) / (z * z - 1.0))
+    };
+    for i in 0..n.div_ceil(2) {
+        let mut z = if 2 * i + 1 == n {
+            0.0
+        } else {
+            (std::f64::consts::PI * (i as f64 + 0.75) / (nf + 0.5)).cos()
+        };
+        if 2 * i + 1 != n {
+            for _ in 0..100 {
+                let (p, dp) = legendre(z);
+                let dz = p / dp;
+                z -= dz;
+                if dz.abs() <= 4.0 * f64::EPSILON * z.abs() {
+                    break;
+                }
+            }
+        }
+        let (_, dp) = legendre(z);
+        let wi = 2.0 / ((1.0 - z * z) * dp * dp);
+        // z decreases with i: z_0 is the largest root.
+        x[n - 1 - i] = z;
+        x[i] = -z;
+        w[n - 1 - i] = wi;
+        w[i] = wi;
+    }
+    (x, w)
+}
+
+/// A sampler prepared for a number of free dimensions and one replicate.
+#[derive(Debug, Clone)]
+pub(crate) enum PointGen {
+    Sobol {
+        sobol: Sobol,
+        inv_n: f64,
+    },
+    Gauss {
+        order: usize,
+        nodes: Vec<f64>,
+        rel_weights: Vec<f64>,
+    },
+    Mc {
+        seed: u64,
+        inv_n: f64,
+    },
+}
+
+impl PointGen {
+    /// Prepares replicate `k` of `sampler` in `dims` free dimensions with `n` points.
+    pub(crate) fn new(sampler: &Sampler, dims: usize, n: u64, k: u64) -> Result<Self> {
+        Ok(match *sampler {
+            Sampler::Sobol { seed, .. } => Self::Sobol {
+                sobol: Sobol::scrambled(dims, replicate_seed(seed, k))?,
+                inv_n: 1.0 / n as f64,
+            },
+            Sampler::MonteCarlo { seed, .. } => Self::Mc {
+                seed: replicate_seed(seed, k),
+                inv_n: 1.0 / n as f64,
+            },
+            Sampler::GaussLegendre { order } => {
+                let (x, w) = gauss_legendre(order);
+                Self::Gauss {
+                    order,
+                    nodes: x.iter().map(|&t| 0.5 * (t + 1.0)).collect(),
+                    rel_weights: w.iter().map(|&t| 0.5 * t).collect(),
+                }
+            }
+        })
+    }
+
+    /// Writes point `i` (in `(0,1)^d`, `[0,1]^d` for Gauss) into `u` and returns its
+    /// relative quadrature weight (the weights of all points of a replicate sum to 1).
+    #[inline]
+    pub(crate) fn point(&self, i: u64, u: &mut [f64]) -> f64 {
+        match self {
+            Self::Sobol { sobol, inv_n } => {
+                sobol.point(i as u32, u);
+                *inv_n
+            }
+            Self::Mc { seed, inv_n } => {
+                let d = u.len() as u64;
+                let base = i.wrapping_mul(d);
+                for (j, x) in u.iter_mut().enumerate() {
+                    // Element `base + j` of the SplitMix64 stream of `seed`.
+                    let r = mix64(seed.wrapping_add(
+                        GOLDEN.wrapping_mul(base.wrapping_add(j as u64).wrapping_add(1)),
+                    ));
+                    *x = ((r >> 11) as f64 + 0.5) * (1.0 / 9_007_199_254_740_992.0);
+                }
+                *inv_n
+            }
+            Self::Gauss {
+                order,
+                nodes,
+                rel_weights,
+            } => {
+                let mut rest = i;
+                let mut w = 1.0;
+                for x in u.iter_mut() {
+                    let digit = (rest % *order as u64) as usize;
+                    rest /= *order as u64;
+                    *x = nodes[digit];
+                    w *= rel_weights[digit];
+                }
+                w
+            }
+        }
+    }
+}

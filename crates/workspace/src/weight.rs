@@ -1,0 +1,220 @@
+//! The workspace weight `w(q)` of SPEC §4.
+
+use serde::{Deserialize, Serialize};
+
+use crate::domain::Domain;
+use crate::error::{Error, Result};
+use crate::integrand::SampleInfo;
+
+/// Smoothstep on `[0, 1]`: `s(t) = 3t² − 2t³` for `t ∈ [0, 1]`, 0 below, 1 above (NaN stays
+/// NaN).
+#[inline]
+pub fn smoothstep(t: f64) -> f64 {
+    let t = t.clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Width `δ_i` of the band near the joint limits in which the joint-limit factor rises from
+/// 0 to 1, as a fraction of each joint's range `upper_i − lower_i`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum LimitMargin {
+    /// No joint-limit factor (it is 1).
+    Off,
+    /// The same fraction for every dimension (default 0.05), in `(0, 0.5]`.
+    Fraction(f64),
+    /// One fraction per dimension of the domain, each in `(0, 0.5]`, or 0 for no factor on
+    /// that dimension.
+    PerDim(Vec<f64>),
+}
+
+/// The dead zone near singularities: the conditioning factor is
+/// `s((r − r_lo) / (r_hi − r_lo))` with `r = σ_min(J)/σ_max(J)` (dimensionless, in `[0, 1]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ConditioningBand {
+    /// Below this conditioning the weight is 0 (default 0.02).
+    pub r_lo: f64,
+    /// At and above this conditioning the factor is 1 (default 0.10).
+    pub r_hi: f64,
+}
+
+impl Default for ConditioningBand {
+    fn default() -> Self {
+        Self {
+            r_lo: 0.02,
+            r_hi: 0.10,
+        }
+    }
+}
+
+/// The weight of SPEC §4 (dimensionless, in `[0, 1]`):
+///
+/// `w(q) = Π_{i free} s(d_i / δ_i) · s((r(q) − r_lo)/(r_hi − r_lo)) · extra_weight(q)`
+///
+/// with `s` = [`smoothstep`], `d_i = min(q_i − lower_i, upper_i − q_i)` the distance of `q_i`
+/// to its nearest limit, `δ_i` = [`LimitMargin`] fraction of the range, `r(q)` =
+/// [`SampleInfo::conditioning`] and `extra_weight` = [`SampleInfo::extra_weight`] (the
+/// optional task-space factor). Dimensions integrated out get no joint-limit factor. Each
+/// factor can be switched off; [`Weight::uniform`] is `w ≡ 1`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Weight {
+    /// The joint-limit factor.
+    pub limit_margin: LimitMargin,
+    /// The conditioning factor, `None` to switch it off.
+    pub conditioning: Option<ConditioningBand>,
+    /// Whether to multiply by the integrand's [`SampleInfo::extra_weight`].
+    pub task_space: bool,
+}
+
+impl Default for Weight {
+    /// SPEC default: 5 % joint-limit margins, `r_lo = 0.02`, `r_hi = 0.10`, task-space factor
+    /// on.
+    fn default() -> Self {
+        Self {
+            limit_margin: LimitMargin::Fraction(0.05),
+            conditioning: Some(ConditioningBand::default()),
+            task_space: true,
+        }
+    }
+}
+
+impl Weight {
+    /// `w ≡ 1`: plain average over the box (conditioning and task-space factor ignored).
+    pub fn uniform() -> Self {
+        Self {
+            limit_margin: LimitMargin::Off,
+            conditioning: None,
+            task_space: false,
+        }
+    }
+
+    /// Sets the same joint-limit margin fraction for every dimension (`0` switches the factor
+    /// off).
+    pub fn with_limit_fraction(mut self, fraction: f64) -> Self {
+        self.limit_margin = if fraction == 0.0 {
+            LimitMargin::Off
+        } else {
+            LimitMargin::Fraction(fraction)
+        };
+        self
+    }
+
+    /// Sets the conditioning band `[r_lo, r_hi]`.
+    pub fn with_conditioning(mut self, r_lo: f64, r_hi: f64) -> Self {
+        self.conditioning = Some(ConditioningBand { r_lo, r_hi });
+        self
+    }
+
+    /// Switches the conditioning factor off.
+    pub fn without_conditioning(mut self) -> Self {
+        self.conditioning = None;
+        self
+    }
+
+    /// Switches the task-space factor on or off.
+    pub fn with_task_space(mut self, on: bool) -> Self {
+        self.task_space = on;
+        self
+    }
+
+    /// Checks the parameters against a domain.
+    ///
+    /// # Errors
+    /// [`Error::InvalidWeight`] when a margin fraction is not in `(0, 0.5]` (0 allowed per
+    /// dimension), the per-dimension list has the wrong length, or the band is not
+    /// `0 <= r_lo < r_hi` (finite).
+    pub fn validate(&self, domain: &Domain) -> Result<()> {
+        let ok = |f: f64| f > 0.0 && f <= 0.5;
+        match &self.limit_margin {
+            LimitMargin::Off => {}
+            LimitMargin::Fraction(f) => {
+                if !ok(*f) {
+                    return Err(Error::InvalidWeight(format!(
+                        "joint-limit margin fraction {f} is not in (0, 0.5]"
+                    )));
+                }
+            }
+            LimitMargin::PerDim(v) => {
+                if v.len() != domain.dim() {
+                    return Err(Error::InvalidWeight(format!(
+                        "{} joint-limit margin fractions for a {}-dimensional domain",
+                        v.len(),
+                        domain.dim()
+                    )));
+                }
+                if let Some((i, f)) = v.iter().enumerate().find(|(_, &f)| !(f == 0.0 || ok(f))) {
+                    return Err(Error::InvalidWeight(format!(
+                        "joint-limit margin fraction {f} of dimension {i} is not 0 or in (0, 0.5]"
+                    )));
+                }
+            }
+        }
+        if let Some(b) = self.conditioning {
+            if !(b.r_lo.is_finite() && b.r_hi.is_finite() && b.r_lo >= 0.0 && b.r_lo < b.r_hi) {
+                return Err(Error::InvalidWeight(format!(
+                    "conditioning band [{}, {}] is not 0 <= r_lo < r_hi",
+                    b.r_lo, b.r_hi
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The joint-limit factor `Π_{i free} s(d_i/δ_i)` alone (1 when off).
+    ///
+    /// # Panics
+    /// As [`Weight::eval`].
+    #[inline]
+    pub fn limit_factor(&self, domain: &Domain, q: &[f64]) -> f64 {
+        let lower = domain.lower();
+        let upper = domain.upper();
+        let mut w = 1.0;
+        for i in 0..lower.len() {
+            let fraction = match &self.limit_margin {
+                LimitMargin::Off => return 1.0,
+                LimitMargin::Fraction(f) => *f,
+                LimitMargin::PerDim(v) => v[i],
+            };
+            if fraction == 0.0 || domain.fixed_value(i).is_some() {
+                continue;
+            }
+            let d = (q[i] - lower[i]).min(upper[i] - q[i]);
+            let delta = fraction * (upper[i] - lower[i]);
+            w *= smoothstep(d / delta);
+            if w == 0.0 {
+                return 0.0;
+            }
+        }
+        w
+    }
+
+    /// `w(q)` for configuration `q` (full length, see [`Domain::dim`]) with the integrand's
+    /// sample information. Factors are applied in the order joint limits, conditioning,
+    /// task space, and a zero factor short-circuits the rest (so a NaN conditioning at a
+    /// joint limit still gives 0). A NaN conditioning, or a task-space factor outside
+    /// `[0, 1]`, elsewhere gives NaN (the sample is then excluded and counted).
+    ///
+    /// # Panics
+    /// If `q` is shorter than the domain, or a [`LimitMargin::PerDim`] list is shorter
+    /// (call [`Weight::validate`] first; [`crate::integrate`] does).
+    #[inline]
+    pub fn eval(&self, domain: &Domain, q: &[f64], info: &SampleInfo) -> f64 {
+        let mut w = self.limit_factor(domain, q);
+        if w == 0.0 {
+            return 0.0;
+        }
+        if let Some(b) = self.conditioning {
+            w *= smoothstep((info.conditioning - b.r_lo) / (b.r_hi - b.r_lo));
+            if w == 0.0 {
+                return 0.0;
+            }
+        }
+        if self.task_space {
+            let e = info.extra_weight;
+            if !(0.0..=1.0).contains(&e) {
+                return f64::NAN;
+            }
+            w *= e;
+        }
+        w
+    }
+}
