@@ -123,7 +123,7 @@ impl std::error::Error for InputError {}
 
 /// Wraps a library error as bad input.
 pub fn input_error(e: impl std::fmt::Display) -> anyhow::Error {
-    anyhow::Error::new(InputError(e.to_string()))
+    anyhow::Error::new(InputError(format!("{e:#}")))
 }
 
 /// Fails with bad input.

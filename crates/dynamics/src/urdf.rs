@@ -532,16 +532,18 @@ impl RobotDescription {
         }
         let mut lock_value: Vec<Option<f64>> = vec![None; self.joints.len()];
         for (name, v) in &opts.locks {
+            let j = self.joint_index(name);
             let bad = |reason: String| {
-                ModelError::new(ErrorKind::InvalidLock {
-                    joint: name.clone(),
-                    reason,
-                })
-                .at_line(None)
+                err(
+                    ErrorKind::InvalidLock {
+                        joint: name.clone(),
+                        reason,
+                    },
+                    &self.file,
+                    j.and_then(|j| self.joints[j].line),
+                )
             };
-            let j = self
-                .joint_index(name)
-                .ok_or_else(|| bad("the URDF has no such joint".into()))?;
+            let j = j.ok_or_else(|| bad("the URDF has no such joint".into()))?;
             let jd = &self.joints[j];
             if !jd.kind.is_one_dof() {
                 return Err(bad(format!("it is a {} joint", jd.kind.name())));

@@ -1,0 +1,659 @@
+//! The per-configuration operational-space metrics (SPEC §2-§4) into a reusable buffer.
+
+use crate::linalg::{det, symmetric_eigen};
+use crate::settings::{CostWeights, GravityBound, Norm, Request, Settings};
+use artisan_dynamics::{
+    coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, jdot_qd, lit, Data, Model,
+    Scalar,
+};
+use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn, OMatrix, SMatrix, SVector, Vector3};
+
+/// Why a configuration is flagged. Several can hold at once.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Flags {
+    /// The task has more dimensions than the chain has joints (m > n): Λ never exists.
+    pub task_exceeds_joints: bool,
+    /// σ_min(WJ)/σ_max(WJ) is below the singularity threshold: Λ is not computed.
+    pub kinematic_singularity: bool,
+    /// A(q) is not positive definite (a model that moves no mass at this configuration).
+    pub mass_matrix_singular: bool,
+    /// a_min ≤ 0: the actuators cannot hold the arm against gravity here.
+    pub cannot_hold: bool,
+    /// a_min_v ≤ 0: not even zero acceleration is available at maximum velocity.
+    pub cannot_hold_at_speed: bool,
+    /// Some N0_i = 0 (gravity uses up joint i's torque): κ(E0) may be infinite.
+    pub torque_saturated: bool,
+    /// Some Nv_i = 0.
+    pub torque_saturated_at_speed: bool,
+}
+
+impl Flags {
+    /// Whether Λ and what follows could not be computed.
+    pub fn is_singular(&self) -> bool {
+        self.task_exceeds_joints || self.kinematic_singularity || self.mass_matrix_singular
+    }
+    /// Whether anything is flagged.
+    pub fn any(&self) -> bool {
+        *self != Flags::default()
+    }
+}
+
+/// Results and scratch of [`evaluate`] for one model and task dimension `M` (3 or 6).
+///
+/// Allocated once by [`Metrics::new`]; [`evaluate`] never allocates. A field is meaningful only
+/// when its group is in [`Metrics::computed`]; matrices with a row per joint are n×m
+/// transposes of the SPEC's m×n matrices (`et` is Eᵀ, `e0t` is E0ᵀ), which is how they are used.
+#[derive(Debug, Clone)]
+pub struct Metrics<T: Scalar, const M: usize> {
+    /// What was computed at the last call.
+    pub computed: Request,
+    /// Singularity and saturation flags of the last call.
+    pub flags: Flags,
+    /// Singular values of WJ, ascending.
+    pub sigma_j: SVector<T, M>,
+    /// σ_min(WJ)/σ_max(WJ) (the r(q) of the workspace weight).
+    pub conditioning: T,
+    /// Kinematic condition number κ(WJ) (+∞ when σ_min = 0).
+    pub kappa_j: T,
+    /// Jᵀ (n×m) of the task rows.
+    pub jt: OMatrix<T, Dyn, Const<M>>,
+    /// Λ⁻¹ = J A⁻¹ Jᵀ (eq. 9), m×m.
+    pub lambda_inv: SMatrix<T, M, M>,
+    /// Λ, m×m, kg (m = 3) / mixed units (m = 6).
+    pub lambda: SMatrix<T, M, M>,
+    /// Eigenvalues of Λ, ascending.
+    pub lambda_eigenvalues: SVector<T, M>,
+    /// Unit eigenvectors of Λ as columns (with `ellipsoid`).
+    pub lambda_eigenvectors: SMatrix<T, M, M>,
+    /// ‖Λ‖ (spectral: λ_max).
+    pub norm_lambda: T,
+    /// κ(Λ).
+    pub kappa_lambda: T,
+    /// trace(Λ)/m, the mean effective inertia.
+    pub mean_effective_inertia: T,
+    /// Eᵀ = A⁻¹ Jᵀ (n×m), E = J A⁻¹ (eq. 13).
+    pub et: OMatrix<T, Dyn, Const<M>>,
+    /// J̄ = A⁻¹ Jᵀ Λ (n×m, eq. 7).
+    pub jbar: OMatrix<T, Dyn, Const<M>>,
+    /// Nᵀ = I − Jᵀ J̄ᵀ (n×n, eq. 8).
+    pub n_t: DMatrix<T>,
+    /// p = J̄ᵀ g (eq. 11).
+    pub p: SVector<T, M>,
+    /// ḡ = Jᵀ J̄ᵀ g (eq. 15).
+    pub gbar: DVector<T>,
+    /// g(q).
+    pub g: DVector<T>,
+    /// b(q, q̇) at the given q̇.
+    pub b: DVector<T>,
+    /// h = J̇q̇ at the given q̇ (task rows).
+    pub h: SVector<T, M>,
+    /// μ = J̄ᵀ b − Λ h (eq. 10).
+    pub mu: SVector<T, M>,
+    /// b̄ = Jᵀ J̄ᵀ b − Jᵀ Λ h = Jᵀ μ (eq. 14).
+    pub bbar: DVector<T>,
+    /// Diagonal of N0: max(τ_i − |ḡ_i|, 0).
+    pub n0: DVector<T>,
+    /// Diagonal of Nv: max(τ_i(q̇max_i) − |ḡ_i| − β_i, 0).
+    pub nv: DVector<T>,
+    /// β_i = max over sign vectors of |b̄_i(q, s∘q̇max)|.
+    pub beta: DVector<T>,
+    /// E0ᵀ = (W E N0)ᵀ (n×m, eq. 18).
+    pub e0t: OMatrix<T, Dyn, Const<M>>,
+    /// Evᵀ = (W E Nv)ᵀ (n×m, eq. 19).
+    pub evt: OMatrix<T, Dyn, Const<M>>,
+    /// Singular values of E0, ascending.
+    pub sigma_e0: SVector<T, M>,
+    /// Singular values of Ev, ascending.
+    pub sigma_ev: SVector<T, M>,
+    /// ‖E0‖.
+    pub norm_e0: T,
+    /// κ(E0) (+∞ when σ_min = 0).
+    pub kappa_e0: T,
+    /// ‖Ev‖.
+    pub norm_ev: T,
+    /// κ(Ev).
+    pub kappa_ev: T,
+    /// Exact minimum available acceleration at zero velocity, m/s² (SPEC §3).
+    pub a_min: T,
+    /// The same at maximum velocity, worst sign vector.
+    pub a_min_v: T,
+    /// √det(E Eᵀ).
+    pub manipulability: T,
+    /// √det(E0 E0ᵀ).
+    pub manipulability_torque: T,
+    /// C1, C2, C3 (zero for a switched-off term).
+    pub cost_terms: [T; 3],
+    /// C = Σ wᵢ Cᵢ.
+    pub cost: T,
+    chol: DMatrix<T>,
+    y: OMatrix<T, Dyn, Const<M>>,
+    qd_s: Vec<T>,
+    centres_v: Vec<SVector<T, M>>,
+    normals: Vec<SVector<T, M>>,
+    rows: [usize; M],
+}
+
+impl<T: Scalar, const M: usize> Metrics<T, M> {
+    /// Buffers sized for `model`, for the task made of the first M rows of the 6-row Jacobian
+    /// (M = 3: the point's position; M = 6: position and orientation).
+    pub fn new(model: &Model<T>) -> Self {
+        Self::with_rows(model, std::array::from_fn(|a| a))
+    }
+
+    /// Buffers for a task made of the given rows of the 6-row Jacobian (0-2: linear velocity
+    /// of the point along world x, y, z; 3-5: angular velocity), e.g. `[0, 2]` for a planar arm
+    /// moving in the x-z plane. Rows 3-5 are weighted by the length L of [`Settings`].
+    pub fn with_rows(model: &Model<T>, rows: [usize; M]) -> Self {
+        assert!(
+            rows.iter().all(|&r| r < 6) && (1..M).all(|k| !rows[..k].contains(&rows[k])),
+            "task rows must be distinct and below 6"
+        );
+        let n = model.nq();
+        let z = T::zero();
+        let nm = || OMatrix::<T, Dyn, Const<M>>::zeros(n);
+        let combos = binomial(n, M.saturating_sub(1));
+        Metrics {
+            computed: Request::default(),
+            flags: Flags::default(),
+            sigma_j: SVector::zeros(),
+            conditioning: z,
+            kappa_j: z,
+            jt: nm(),
+            lambda_inv: SMatrix::zeros(),
+            lambda: SMatrix::zeros(),
+            lambda_eigenvalues: SVector::zeros(),
+            lambda_eigenvectors: SMatrix::identity(),
+            norm_lambda: z,
+            kappa_lambda: z,
+            mean_effective_inertia: z,
+            et: nm(),
+            jbar: nm(),
+            n_t: DMatrix::zeros(n, n),
+            p: SVector::zeros(),
+            gbar: DVector::zeros(n),
+            g: DVector::zeros(n),
+            b: DVector::zeros(n),
+            h: SVector::zeros(),
+            mu: SVector::zeros(),
+            bbar: DVector::zeros(n),
+            n0: DVector::zeros(n),
+            nv: DVector::zeros(n),
+            beta: DVector::zeros(n),
+            e0t: nm(),
+            evt: nm(),
+            sigma_e0: SVector::zeros(),
+            sigma_ev: SVector::zeros(),
+            norm_e0: z,
+            kappa_e0: z,
+            norm_ev: z,
+            kappa_ev: z,
+            a_min: z,
+            a_min_v: z,
+            manipulability: z,
+            manipulability_torque: z,
+            cost_terms: [z; 3],
+            cost: z,
+            chol: DMatrix::zeros(n, n),
+            y: nm(),
+            qd_s: vec![z; n],
+            centres_v: vec![SVector::zeros(); 1usize << n.saturating_sub(1)],
+            normals: Vec::with_capacity(combos),
+            rows,
+        }
+    }
+
+    /// The Jacobian rows of the task.
+    pub fn rows(&self) -> [usize; M] {
+        self.rows
+    }
+
+    /// Effective inertia uᵀ Λ u along the unit direction `u` (kg for m = 3).
+    pub fn effective_inertia(&self, u: &SVector<T, M>) -> T {
+        u.dot(&(self.lambda * u))
+    }
+}
+
+impl<T: Scalar> Metrics<T, 3> {
+    /// Shape matrix P Λ Λ Pᵀ of the inertia ellipsoid {Λu : ‖u‖ = 1} projected on the plane with
+    /// the 2×3 orthonormal basis `p`: the projection is {x : xᵀ (P Λ Λ Pᵀ)⁻¹ x = 1}.
+    pub fn ellipsoid_projection(&self, p: &SMatrix<T, 2, 3>) -> SMatrix<T, 2, 2> {
+        let pl = p * self.lambda;
+        pl * pl.transpose()
+    }
+}
+
+fn binomial(n: usize, k: usize) -> usize {
+    if k > n {
+        return 0;
+    }
+    (0..k).fold(1usize, |acc, i| acc * (n - i) / (i + 1))
+}
+
+/// ‖·‖ and κ of a matrix from its singular values σ (ascending): spectral or Frobenius.
+fn norm_and_kappa<T: Scalar, const M: usize>(sigma: &SVector<T, M>, norm: Norm) -> (T, T) {
+    let smin = sigma[0];
+    let smax = sigma[M - 1];
+    match norm {
+        Norm::Spectral => {
+            let k = if smin > T::zero() {
+                smax / smin
+            } else {
+                lit(f64::INFINITY)
+            };
+            (smax, k)
+        }
+        Norm::Frobenius => {
+            let f = sigma.iter().fold(T::zero(), |a, &s| a + s * s).sqrt();
+            let k = if smin > T::zero() {
+                f * sigma
+                    .iter()
+                    .fold(T::zero(), |a, &s| a + T::one() / (s * s))
+                    .sqrt()
+            } else {
+                lit(f64::INFINITY)
+            };
+            (f, k)
+        }
+    }
+}
+
+/// Singular values (ascending) of the m×n matrix whose transpose is `at` (n×m).
+fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) -> SVector<T, M> {
+    let gram: SMatrix<T, M, M> = at.tr_mul(at);
+    symmetric_eigen(&gram, None).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() })
+}
+
+/// The task weighting W (SPEC §3): 1 on the linear rows, L on the angular rows (m = 6).
+#[inline]
+fn w_row<T: Scalar>(row: usize, length: T) -> T {
+    if row < 3 {
+        T::one()
+    } else {
+        length
+    }
+}
+
+/// Computes the requested metrics at configuration `q` (and velocity `qd` for μ and b̄) into
+/// `out` (SPEC §2-§4). `data` is the dynamics scratch of the same model. Never allocates.
+///
+/// A kinematic singularity (σ_min(WJ)/σ_max(WJ) < `settings.singular_ratio`) or m > n sets the
+/// flag and stops after the Jacobian: Λ and everything after it are then not in `out.computed`.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate<T: Scalar, const M: usize>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    out: &mut Metrics<T, M>,
+    settings: &Settings,
+    weights: &CostWeights,
+    q: &[T],
+    qd: &[T],
+    request: Request,
+) {
+    let n = model.nq();
+    let req = request.closed(weights);
+    out.flags = Flags::default();
+    out.computed = Request::default();
+    let length: T = lit(settings.length);
+    let point = Vector3::new(
+        lit(settings.point[0]),
+        lit(settings.point[1]),
+        lit(settings.point[2]),
+    );
+
+    forward_kinematics(model, data, q);
+    jacobian(model, data, &point);
+    for i in 0..n {
+        for a in 0..M {
+            out.jt[(i, a)] = data.jacobian[(out.rows[a], i)];
+        }
+    }
+    // Conditioning of WJ.
+    let mut wjjw: SMatrix<T, M, M> = out.jt.tr_mul(&out.jt);
+    for a in 0..M {
+        for c in 0..M {
+            wjjw[(a, c)] *= w_row(out.rows[a], length) * w_row(out.rows[c], length);
+        }
+    }
+    let s2 = symmetric_eigen(&wjjw, None);
+    out.sigma_j = s2.map(|x| if x > T::zero() { x.sqrt() } else { T::zero() });
+    let (smin, smax) = (out.sigma_j[0], out.sigma_j[M - 1]);
+    out.conditioning = if smax > T::zero() {
+        smin / smax
+    } else {
+        T::zero()
+    };
+    out.kappa_j = if smin > T::zero() {
+        smax / smin
+    } else {
+        lit(f64::INFINITY)
+    };
+    if n < M {
+        out.flags.task_exceeds_joints = true;
+        return;
+    }
+    if out.conditioning < lit(settings.singular_ratio) || smax == T::zero() {
+        out.flags.kinematic_singularity = true;
+        return;
+    }
+    let needs_x = req.lambda || req.polytope || req.accel;
+    if !needs_x {
+        return;
+    }
+
+    // A = L Lᵀ; Y = L⁻¹ Jᵀ; Λ⁻¹ = Yᵀ Y; Eᵀ = A⁻¹ Jᵀ = L⁻ᵀ Y.
+    crba(model, data);
+    let mut buf = std::mem::replace(&mut out.chol, DMatrix::zeros(0, 0));
+    buf.copy_from(&data.mass_matrix);
+    match Cholesky::new(buf) {
+        Some(c) => out.chol = c.unpack(),
+        None => {
+            out.chol = DMatrix::zeros(n, n);
+            out.flags.mass_matrix_singular = true;
+            return;
+        }
+    }
+    out.y.copy_from(&out.jt);
+    out.chol.solve_lower_triangular_mut(&mut out.y);
+    out.lambda_inv = out.y.tr_mul(&out.y);
+    out.et.copy_from(&out.y);
+    out.chol.tr_solve_lower_triangular_mut(&mut out.et);
+
+    if req.lambda {
+        // Λ = V diag(1/μ) Vᵀ from the eigen-decomposition of Λ⁻¹ (μ ascending).
+        let mut v = SMatrix::<T, M, M>::identity();
+        let mu = symmetric_eigen(&out.lambda_inv, Some(&mut v));
+        if mu[0] <= T::zero() {
+            out.flags.kinematic_singularity = true;
+            return;
+        }
+        out.lambda = SMatrix::zeros();
+        for k in 0..M {
+            let col = v.column(k);
+            out.lambda += col * col.transpose() * (T::one() / mu[k]);
+            // Λ's eigenvalues ascending are 1/μ descending.
+            out.lambda_eigenvalues[M - 1 - k] = T::one() / mu[k];
+        }
+        if req.ellipsoid {
+            for k in 0..M {
+                out.lambda_eigenvectors.set_column(M - 1 - k, &v.column(k));
+            }
+        }
+        let (nl, kl) = norm_and_kappa(&out.lambda_eigenvalues, settings.norm);
+        out.norm_lambda = nl;
+        out.kappa_lambda = kl;
+        out.mean_effective_inertia = out.lambda.trace() / lit(M as f64);
+        out.computed.lambda = true;
+        out.computed.ellipsoid = req.ellipsoid;
+    }
+
+    gravity(model, data);
+    out.g.copy_from(&data.gravity);
+    if req.jbar {
+        // J̄ = Eᵀ Λ; p = J̄ᵀ g; ḡ = Jᵀ p; Nᵀ = I − Jᵀ J̄ᵀ.
+        out.et.mul_to(&out.lambda, &mut out.jbar);
+        out.p = out.jbar.tr_mul(&out.g);
+        out.jt.mul_to(&out.p, &mut out.gbar);
+        for i in 0..n {
+            for k in 0..n {
+                let mut s = T::zero();
+                for a in 0..M {
+                    s += out.jt[(i, a)] * out.jbar[(k, a)];
+                }
+                out.n_t[(i, k)] = if i == k { T::one() - s } else { -s };
+            }
+        }
+        out.computed.jbar = true;
+    }
+    if req.mu {
+        coriolis_centrifugal(model, data, qd);
+        out.b.copy_from(&data.coriolis);
+        let h6 = jdot_qd(model, data, qd, &point);
+        out.h = SVector::from_fn(|a, _| h6[out.rows[a]]);
+        out.mu = out.jbar.tr_mul(&out.b) - out.lambda * out.h;
+        out.jt.mul_to(&out.mu, &mut out.bbar);
+        out.computed.mu = true;
+    }
+    if req.accel {
+        for i in 0..n {
+            let gi = match settings.gravity_bound {
+                GravityBound::Projected => out.gbar[i],
+                GravityBound::Full => out.g[i],
+            };
+            let v = model.joints()[i].actuator.peak_torque - gi.abs();
+            out.n0[i] = if v > T::zero() { v } else { T::zero() };
+            out.flags.torque_saturated |= out.n0[i] == T::zero();
+            for a in 0..M {
+                out.e0t[(i, a)] = out.et[(i, a)] * w_row(out.rows[a], length) * out.n0[i];
+            }
+        }
+        out.sigma_e0 = singular_values(&out.e0t);
+        let (ne, ke) = norm_and_kappa(&out.sigma_e0, settings.norm);
+        out.norm_e0 = ne;
+        out.kappa_e0 = ke;
+        out.computed.accel = true;
+    }
+    if req.velocity {
+        velocity_bounds(model, data, out, settings, &point, req.polytope_velocity);
+        out.computed.velocity = true;
+    }
+    if req.polytope || req.polytope_velocity {
+        polytope(
+            model,
+            out,
+            length,
+            req.polytope,
+            req.polytope_velocity,
+            lit(settings.speed_fraction),
+        );
+        out.computed.polytope = req.polytope;
+        out.computed.polytope_velocity = req.polytope_velocity;
+    }
+    if req.manipulability {
+        out.manipulability = singular_values(&out.et)
+            .iter()
+            .fold(T::one(), |a, &s| a * s);
+        out.manipulability_torque = out.sigma_e0.iter().fold(T::one(), |a, &s| a * s);
+        out.computed.manipulability = true;
+    }
+    if req.cost {
+        let inf: T = lit(f64::INFINITY);
+        let recip = |x: T| if x > T::zero() { T::one() / x } else { inf };
+        let [a1, a2, a3] = weights.alpha.map(lit::<T>);
+        let [w1, w2, w3] = weights.w.map(lit::<T>);
+        let c1 = if req.lambda && weights.w[0] != 0.0 {
+            out.norm_lambda + a1 * out.kappa_lambda
+        } else {
+            T::zero()
+        };
+        let c2 = if weights.w[1] != 0.0 {
+            recip(out.norm_e0) + a2 * out.kappa_e0
+        } else {
+            T::zero()
+        };
+        let c3 = if weights.w[2] != 0.0 {
+            recip(out.norm_ev) + a3 * out.kappa_ev
+        } else {
+            T::zero()
+        };
+        out.cost_terms = [c1, c2, c3];
+        out.cost = w1 * c1 + w2 * c2 + w3 * c3;
+        out.computed.cost = true;
+    }
+}
+
+/// Nv and Ev (SPEC §3): β_i = max over s ∈ {±1}ⁿ, s_0 = +1, of |b̄_i(q, s∘q̇max)|, with
+/// b̄ = Jᵀ (J̄ᵀ b − Λ h). Also keeps the velocity polytope centres E(ḡ + b̄_s).
+fn velocity_bounds<T: Scalar, const M: usize>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    out: &mut Metrics<T, M>,
+    settings: &Settings,
+    point: &Vector3<T>,
+    keep_centres: bool,
+) {
+    let n = model.nq();
+    let length: T = lit(settings.length);
+    let rho: T = lit(settings.speed_fraction);
+    out.beta.fill(T::zero());
+    let count = 1usize << (n - 1);
+    for mask in 0..count {
+        for i in 0..n {
+            let s = if i > 0 && mask & (1 << (i - 1)) != 0 {
+                -T::one()
+            } else {
+                T::one()
+            };
+            out.qd_s[i] = s * rho * model.joints()[i].actuator.max_speed;
+        }
+        coriolis_centrifugal(model, data, &out.qd_s);
+        let h6 = jdot_qd(model, data, &out.qd_s, point);
+        let h = SVector::<T, M>::from_fn(|a, _| h6[out.rows[a]]);
+        let mu = out.jbar.tr_mul(&data.coriolis) - out.lambda * h;
+        let mut centre = SVector::<T, M>::zeros();
+        for i in 0..n {
+            let mut bbar_i = T::zero();
+            for a in 0..M {
+                bbar_i += out.jt[(i, a)] * mu[a];
+            }
+            if bbar_i.abs() > out.beta[i] {
+                out.beta[i] = bbar_i.abs();
+            }
+            if keep_centres {
+                let f = out.gbar[i] + bbar_i;
+                for a in 0..M {
+                    centre[a] += out.et[(i, a)] * f;
+                }
+            }
+        }
+        if keep_centres {
+            out.centres_v[mask] = centre;
+        }
+    }
+    for i in 0..n {
+        let a = &model.joints()[i].actuator;
+        let gi = match settings.gravity_bound {
+            GravityBound::Projected => out.gbar[i],
+            GravityBound::Full => out.g[i],
+        };
+        let v = a.torque_at_speed(rho * a.max_speed) - gi.abs() - out.beta[i];
+        out.nv[i] = if v > T::zero() { v } else { T::zero() };
+        out.flags.torque_saturated_at_speed |= out.nv[i] == T::zero();
+        for c in 0..M {
+            out.evt[(i, c)] = out.et[(i, c)] * w_row(out.rows[c], length) * out.nv[i];
+        }
+    }
+    out.sigma_ev = singular_values(&out.evt);
+    let (ne, ke) = norm_and_kappa(&out.sigma_ev, settings.norm);
+    out.norm_ev = ne;
+    out.kappa_ev = ke;
+}
+
+/// a_min and a_min_v (SPEC §3): the radius of the largest ball about ẍ = 0 inside the zonotope
+/// {c + Σ t_i e_i : |t_i| ≤ 1}, min over facet normals u of Σ|uᵀe_i| − |uᵀc|. The facet normals
+/// are the unit normals of every set of m−1 independent directions W E[:, i]. The centre at zero
+/// velocity is −W E ḡ = −W E g (the identity E Jᵀ J̄ᵀ = E makes both gravity bounds agree).
+fn polytope<T: Scalar, const M: usize>(
+    model: &Model<T>,
+    out: &mut Metrics<T, M>,
+    length: T,
+    static_case: bool,
+    velocity_case: bool,
+    speed_fraction: T,
+) {
+    let n = model.nq();
+    // Directions d_i = W E[:, i] (rows of Eᵀ, W-scaled).
+    let rows = out.rows;
+    let dir = |i: usize| SVector::<T, M>::from_fn(|a, _| out.et[(i, a)] * w_row(rows[a], length));
+    out.normals.clear();
+    let k = M - 1;
+    let mut idx = [0usize; 6];
+    for (j, slot) in idx.iter_mut().enumerate().take(k) {
+        *slot = j;
+    }
+    let tiny: T = lit(1e-12);
+    loop {
+        // Generalized cross product of the k directions: u_j = (−1)^j det(D without column j).
+        let mut u = SVector::<T, M>::zeros();
+        let mut scale = T::one();
+        for &i in &idx[..k] {
+            scale *= dir(i).norm();
+        }
+        for j in 0..M {
+            let mut a = [[T::zero(); 6]; 6];
+            for (r, &i) in idx[..k].iter().enumerate() {
+                let d = dir(i);
+                let mut cc = 0;
+                for col in 0..M {
+                    if col != j {
+                        a[r][cc] = d[col];
+                        cc += 1;
+                    }
+                }
+            }
+            let dj = det(a, k);
+            u[j] = if j % 2 == 0 { dj } else { -dj };
+        }
+        let un = u.norm();
+        if un > tiny * scale && un > T::zero() {
+            out.normals.push(u / un);
+        }
+        // Next combination of k indices out of n.
+        let mut p = k;
+        loop {
+            if p == 0 {
+                break;
+            }
+            p -= 1;
+            if idx[p] < n - k + p {
+                idx[p] += 1;
+                for r in p + 1..k {
+                    idx[r] = idx[r - 1] + 1;
+                }
+                p = usize::MAX;
+                break;
+            }
+        }
+        if p != usize::MAX {
+            break;
+        }
+    }
+    let support = |u: &SVector<T, M>, torque: &dyn Fn(usize) -> T| {
+        (0..n).fold(T::zero(), |acc, i| acc + (u.dot(&dir(i)) * torque(i)).abs())
+    };
+    if static_case {
+        let mut c = SVector::<T, M>::zeros();
+        for i in 0..n {
+            c += dir(i) * out.g[i];
+        }
+        let mut best: Option<T> = None;
+        for u in &out.normals {
+            let v = support(u, &|i| model.joints()[i].actuator.peak_torque) - u.dot(&c).abs();
+            best = Some(match best {
+                Some(b) if b <= v => b,
+                _ => v,
+            });
+        }
+        out.a_min = best.unwrap_or(T::zero());
+        out.flags.cannot_hold = out.a_min <= T::zero();
+    }
+    if velocity_case {
+        let mut best: Option<T> = None;
+        let count = 1usize << (n - 1);
+        for u in &out.normals {
+            let s = support(u, &|i| {
+                let a = &model.joints()[i].actuator;
+                a.torque_at_speed(speed_fraction * a.max_speed)
+            });
+            for c in &out.centres_v[..count] {
+                let cw = SVector::<T, M>::from_fn(|a, _| c[a] * w_row(rows[a], length));
+                let v = s - u.dot(&cw).abs();
+                best = Some(match best {
+                    Some(b) if b <= v => b,
+                    _ => v,
+                });
+            }
+        }
+        out.a_min_v = best.unwrap_or(T::zero());
+        out.flags.cannot_hold_at_speed = out.a_min_v <= T::zero();
+    }
+}

@@ -1,0 +1,488 @@
+//! Operational-space metrics against identities, closed forms and brute force (SPEC §2-§3).
+
+use artisan_dynamics::*;
+use artisan_opspace::*;
+use nalgebra::{DMatrix, DVector, Matrix2, SMatrix, SVector};
+use proptest::prelude::*;
+use std::path::PathBuf;
+
+fn load(urdf: &str, tip: &str, locks: &[(&str, f64)]) -> Model {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots");
+    let path = root.join(urdf);
+    let beside = path.parent().unwrap().join("actuators.toml");
+    let actuators = beside
+        .is_file()
+        .then(|| ActuatorTable::from_file(&beside).unwrap());
+    RobotDescription::from_file(&path)
+        .unwrap()
+        .build_model(&ChainOptions {
+            tip: Some(tip.into()),
+            locks: locks.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
+            actuators,
+        })
+        .unwrap()
+}
+
+fn puma3() -> Model {
+    load(
+        "puma560/puma560.urdf",
+        "link6",
+        &[("joint4", 0.0), ("joint5", 0.0), ("joint6", 0.0)],
+    )
+}
+fn artisan() -> Model {
+    load("artisan4/artisan4.urdf", "wrist", &[])
+}
+fn skew() -> Model {
+    load("test/skew4.urdf", "tip", &[])
+}
+
+fn mid_config(model: &Model, u: &[f64]) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .zip(u)
+        .map(|(j, &u)| {
+            let (lo, hi) = if j.lower.is_finite() {
+                (j.lower, j.upper)
+            } else {
+                (-3.0, 3.0)
+            };
+            lo + u * (hi - lo)
+        })
+        .collect()
+}
+
+fn eval<const M: usize>(
+    model: &Model,
+    q: &[f64],
+    qd: &[f64],
+    settings: &Settings,
+) -> Metrics<f64, M> {
+    let mut data = Data::new(model);
+    let mut m = Metrics::<f64, M>::new(model);
+    evaluate(
+        model,
+        &mut data,
+        &mut m,
+        settings,
+        &CostWeights::default(),
+        q,
+        qd,
+        Request::all(),
+    );
+    m
+}
+
+fn jac<const M: usize>(m: &Metrics<f64, M>) -> DMatrix<f64> {
+    DMatrix::from_fn(M, m.jt.nrows(), |a, i| m.jt[(i, a)])
+}
+
+fn mass_matrix(model: &Model, q: &[f64]) -> DMatrix<f64> {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q);
+    crba(model, &mut data);
+    data.mass_matrix.clone()
+}
+
+#[test]
+fn non_redundant_arm_has_jbar_equal_to_inverse_and_gbar_equal_to_g() {
+    let model = puma3();
+    let q = [0.3, -0.7, 0.9];
+    let m = eval::<3>(&model, &q, &[0.2, -0.1, 0.3], &Settings::default());
+    assert!(!m.flags.is_singular());
+    let jinv = jac(&m).try_inverse().unwrap();
+    let jbar = DMatrix::from_fn(3, 3, |i, a| m.jbar[(i, a)]);
+    assert!((&jbar - &jinv).amax() < 1e-12 * jinv.amax(), "J̄ = J⁻¹");
+    assert!(
+        (&m.gbar - &m.g).amax() < 1e-10,
+        "ḡ = g: {} vs {}",
+        m.gbar,
+        m.g
+    );
+    // And for the full PUMA with the 6-D task.
+    let full = load("puma560/puma560.urdf", "link6", &[]);
+    let m6 = eval::<6>(
+        &full,
+        &[0.3, -0.7, 0.9, 0.2, -0.4, 0.6],
+        &[0.0; 6],
+        &Settings::default(),
+    );
+    let jinv = jac(&m6).try_inverse().unwrap();
+    let jbar = DMatrix::from_fn(6, 6, |i, a| m6.jbar[(i, a)]);
+    assert!((&jbar - &jinv).amax() < 1e-10 * jinv.amax());
+    assert!((&m6.gbar - &m6.g).amax() < 1e-9);
+}
+
+fn check_redundant(model: &Model, q: &[f64], qd: &[f64]) {
+    let n = model.nq();
+    let m = eval::<3>(model, q, qd, &Settings::default());
+    assert!(!m.flags.is_singular(), "{:?}", m.flags);
+    let j = jac(&m);
+    let jbar = DMatrix::from_fn(n, 3, |i, a| m.jbar[(i, a)]);
+    assert!(
+        (&j * &jbar - DMatrix::identity(3, 3)).amax() < 1e-10,
+        "J J̄ = I"
+    );
+    let nt = &m.n_t;
+    assert!((nt * nt - nt).amax() < 1e-10, "Nᵀ is a projector");
+    assert!((jbar.transpose() * nt).amax() < 1e-10, "J̄ᵀ Nᵀ = 0");
+    // J̄ minimizes kinetic energy: J̄ᵀ A J̄ = Λ, and any other generalized inverse G = J̄ + N Z
+    // (in particular Moore-Penrose J⁺) gives Gᵀ A G − Λ positive semi-definite.
+    let a = mass_matrix(model, q);
+    let lambda = DMatrix::from_fn(3, 3, |r, c| m.lambda[(r, c)]);
+    assert!((jbar.transpose() * &a * &jbar - &lambda).amax() < 1e-9 * lambda.amax());
+    let pinv = j.clone().pseudo_inverse(1e-14).unwrap();
+    assert!((&j * &pinv - DMatrix::identity(3, 3)).amax() < 1e-10);
+    let extra = pinv.transpose() * &a * &pinv - &lambda;
+    let eig = extra.clone().symmetric_eigen().eigenvalues;
+    assert!(
+        eig.min() > -1e-9 * lambda.amax(),
+        "Moore-Penrose must not beat J̄: {eig}"
+    );
+    assert!(
+        eig.max() > 1e-6,
+        "for a redundant arm J⁺ is strictly worse than J̄"
+    );
+    // Eq. 16: ẍ = J A⁻¹ (Γ − b − g) + J̇q̇ = E (Γ − b̄ − ḡ) for any Γ.
+    let gamma = DVector::from_fn(n, |i, _| 10.0 * (i as f64 + 1.0).sin());
+    let e = DMatrix::from_fn(3, n, |a, i| m.et[(i, a)]);
+    let ainv = a.clone().try_inverse().unwrap();
+    let h = DVector::from_column_slice(m.h.as_slice());
+    let lhs = &j * &ainv * (&gamma - &m.b - &m.g) + h;
+    let rhs = &e * (&gamma - &m.bbar - &m.gbar);
+    assert!(
+        (&lhs - &rhs).amax() < 1e-9 * (1.0 + lhs.amax()),
+        "eq. 16: {lhs} vs {rhs}"
+    );
+    // E ḡ = E g (the identity the polytope's centre uses).
+    assert!((&e * &m.gbar - &e * &m.g).amax() < 1e-9);
+}
+
+#[test]
+fn redundant_arm_identities() {
+    let art = artisan();
+    check_redundant(
+        &art,
+        &mid_config(&art, &[0.3, 0.6, 0.7, 0.35]),
+        &[0.5, -1.0, 0.8, 1.2],
+    );
+    let sk = skew();
+    check_redundant(
+        &sk,
+        &mid_config(&sk, &[0.2, 0.7, 0.4, 0.9]),
+        &[0.8, -1.1, 0.3, 1.7],
+    );
+}
+
+/// Λ of the planar 2R arm (task: x and z of the tip) against J⁻ᵀ A J⁻¹ from the textbook
+/// J and A; the stretched arm (q2 = 0) is flagged singular, with no NaN.
+#[test]
+fn planar_2r_lambda_closed_form_and_singularity() {
+    let model = load("planar2r/planar2r.urdf", "tip", &[]);
+    let (l1, l2, m1, m2) = (1.0f64, 0.8f64, 2.0, 1.5);
+    let (c2, i1, i2) = (l2 / 2.0, m1 * l1 * l1 / 12.0, m2 * l2 * l2 / 12.0);
+    let mut data = Data::new(&model);
+    let mut m = Metrics::<f64, 2>::with_rows(&model, [0, 2]);
+    for &(q1, q2) in &[(0.3, 1.2), (-1.0, -2.0), (2.0, 0.4)] {
+        evaluate(
+            &model,
+            &mut data,
+            &mut m,
+            &Settings::default(),
+            &CostWeights::default(),
+            &[q1, q2],
+            &[0.0, 0.0],
+            Request::all(),
+        );
+        let (s1, c1_, s12, c12) = (
+            f64::sin(q1),
+            f64::cos(q1),
+            f64::sin(q1 + q2),
+            f64::cos(q1 + q2),
+        );
+        let j = Matrix2::new(
+            -l1 * s1 - l2 * s12,
+            -l2 * s12,
+            l1 * c1_ + l2 * c12,
+            l2 * c12,
+        );
+        let a11 = i1 + i2 + m1 * 0.25 + m2 * (l1 * l1 + c2 * c2 + 2.0 * l1 * c2 * q2.cos());
+        let a12 = i2 + m2 * (c2 * c2 + l1 * c2 * q2.cos());
+        let a = Matrix2::new(a11, a12, a12, i2 + m2 * c2 * c2);
+        let jinv = j.try_inverse().unwrap();
+        let lambda = jinv.transpose() * a * jinv;
+        assert!(
+            (m.lambda - lambda).amax() < 1e-11 * lambda.amax(),
+            "{} vs {}",
+            m.lambda,
+            lambda
+        );
+        assert!((m.mean_effective_inertia - lambda.trace() / 2.0).abs() < 1e-11 * lambda.amax());
+    }
+    evaluate(
+        &model,
+        &mut data,
+        &mut m,
+        &Settings::default(),
+        &CostWeights::default(),
+        &[0.4, 0.0],
+        &[0.0, 0.0],
+        Request::all(),
+    );
+    assert!(m.flags.kinematic_singularity && !m.computed.lambda);
+    assert!(m.conditioning.is_finite() && m.conditioning < 1e-12);
+}
+
+/// Unit directions spread evenly on the sphere (Fibonacci lattice).
+fn sphere(k: usize) -> impl Iterator<Item = SVector<f64, 3>> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..k).map(move |i| {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / k as f64;
+        let r = (1.0 - z * z).sqrt();
+        let t = golden * i as f64;
+        SVector::<f64, 3>::new(r * t.cos(), r * t.sin(), z)
+    })
+}
+
+/// min over sampled directions of the support distance Σ|uᵀe_i| − |uᵀc| (an upper bound of
+/// a_min that tends to it as the sampling gets dense).
+fn brute_force_a_min(model: &Model, m: &Metrics<f64, 3>, k: usize) -> f64 {
+    let n = model.nq();
+    let dirs: Vec<SVector<f64, 3>> = (0..n)
+        .map(|i| SVector::from_fn(|a, _| m.et[(i, a)]))
+        .collect();
+    let c: SVector<f64, 3> = dirs.iter().zip(m.g.iter()).map(|(d, &g)| d * g).sum();
+    sphere(k)
+        .map(|u| {
+            let s: f64 = dirs
+                .iter()
+                .zip(model.joints())
+                .map(|(d, j)| (u.dot(d) * j.actuator.peak_torque).abs())
+                .sum();
+            s - u.dot(&c).abs()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_min_matches_brute_force_over_sphere_directions() {
+    for model in [artisan(), puma3()] {
+        let n = model.nq();
+        for u in [[0.3, 0.6, 0.7, 0.35], [0.55, 0.4, 0.2, 0.8]] {
+            let q = mid_config(&model, &u[..n]);
+            let m = eval::<3>(&model, &q, &vec![0.0; n], &Settings::default());
+            let k = 200_000;
+            let brute = brute_force_a_min(&model, &m, k);
+            // The sampled minimum is an upper bound of the facet minimum (a missed facet would
+            // show as brute < a_min), within the sampling error: the support distance is
+            // Lipschitz with constant Σ‖e_i‖ + ‖c‖ and every direction is within ρ ≈ √(4π/k)
+            // rad of a sample.
+            let lip: f64 = (0..n)
+                .map(|i| m.et.row(i).norm() * model.joints()[i].actuator.peak_torque)
+                .sum::<f64>()
+                + (0..n)
+                    .map(|i| m.et.row(i).transpose() * m.g[i])
+                    .sum::<SVector<f64, 3>>()
+                    .norm();
+            let rho = (4.0 * std::f64::consts::PI / k as f64).sqrt();
+            assert!(
+                brute >= m.a_min - 1e-9 * brute.abs(),
+                "{brute} < {}",
+                m.a_min
+            );
+            assert!(
+                brute - m.a_min <= lip * rho,
+                "{brute} vs {} (bound {})",
+                m.a_min,
+                lip * rho
+            );
+            assert!(m.a_min > 0.0);
+        }
+    }
+}
+
+#[test]
+fn isotropic_bound_is_below_a_min_without_gravity_and_weak_arms_cannot_hold() {
+    let mut model = artisan();
+    let q = mid_config(&model, &[0.3, 0.6, 0.7, 0.35]);
+    model.set_gravity(nalgebra::Vector3::zeros());
+    let m = eval::<3>(&model, &q, &[0.0; 4], &Settings::default());
+    let smin = m.sigma_e0[0];
+    assert!(
+        smin > 0.0 && smin <= m.a_min + 1e-12,
+        "σ_min(E0) = {smin}, a_min = {}",
+        m.a_min
+    );
+    let mut weak = artisan();
+    for j in weak.joints_mut() {
+        j.actuator.peak_torque *= 0.02;
+    }
+    let m = eval::<3>(&weak, &q, &[0.0; 4], &Settings::default());
+    assert!(m.a_min <= 0.0 && m.flags.cannot_hold, "a_min = {}", m.a_min);
+    assert!(m.flags.any() && !m.flags.is_singular());
+}
+
+#[test]
+fn velocity_bounds_are_below_static_bounds() {
+    for model in [artisan(), puma3(), skew()] {
+        let n = model.nq();
+        let q = mid_config(&model, &[0.45, 0.3, 0.6, 0.5][..n]);
+        let m = eval::<3>(&model, &q, &vec![0.0; n], &Settings::default());
+        for i in 0..n {
+            assert!(
+                m.nv[i] <= m.n0[i] && m.beta[i] > 0.0,
+                "joint {i}: Nv {} N0 {}",
+                m.nv[i],
+                m.n0[i]
+            );
+        }
+        assert!(m.a_min_v <= m.a_min);
+        assert!(m.norm_ev <= m.norm_e0);
+    }
+}
+
+#[test]
+fn jacobi_eigen_matches_nalgebra() {
+    let a = SMatrix::<f64, 6, 6>::from_fn(|i, j| ((i * 7 + j * 3) as f64).sin());
+    let spd = a * a.transpose() + SMatrix::<f64, 6, 6>::identity() * 1e-3;
+    let mut v = SMatrix::<f64, 6, 6>::zeros();
+    let w = symmetric_eigen(&spd, Some(&mut v));
+    let mut reference: Vec<f64> = spd.symmetric_eigen().eigenvalues.iter().copied().collect();
+    reference.sort_by(f64::total_cmp);
+    for (x, y) in w.iter().zip(&reference) {
+        assert!((x - y).abs() < 1e-12 * reference[5], "{x} vs {y}");
+    }
+    // A V = V diag(w), Vᵀ V = I.
+    assert!((spd * v - v * SMatrix::from_diagonal(&w)).amax() < 1e-12 * reference[5]);
+    assert!((v.transpose() * v - SMatrix::<f64, 6, 6>::identity()).amax() < 1e-13);
+}
+
+#[test]
+fn a_request_computes_only_what_it_needs() {
+    let model = artisan();
+    let q = mid_config(&model, &[0.3, 0.6, 0.7, 0.35]);
+    let mut data = Data::new(&model);
+    let mut m = Metrics::<f64, 3>::new(&model);
+    let w = CostWeights::default();
+    evaluate(
+        &model,
+        &mut data,
+        &mut m,
+        &Settings::default(),
+        &w,
+        &q,
+        &[0.0; 4],
+        Request::lambda(),
+    );
+    assert!(m.computed.lambda && !m.computed.jbar && !m.computed.accel && !m.computed.velocity);
+    let only_c1 = CostWeights {
+        alpha: [1.0; 3],
+        w: [1.0, 0.0, 0.0],
+    };
+    evaluate(
+        &model,
+        &mut data,
+        &mut m,
+        &Settings::default(),
+        &only_c1,
+        &q,
+        &[0.0; 4],
+        Request::cost(&only_c1),
+    );
+    assert!(m.computed.cost && m.computed.lambda && !m.computed.accel && !m.computed.velocity);
+    assert!((m.cost - (m.norm_lambda + m.kappa_lambda)).abs() < 1e-12);
+    evaluate(
+        &model,
+        &mut data,
+        &mut m,
+        &Settings::default(),
+        &w,
+        &q,
+        &[0.0; 4],
+        Request::polytope(),
+    );
+    assert!(m.computed.polytope && !m.computed.lambda && !m.computed.velocity);
+}
+
+/// The cost is differentiable in a design parameter by dual numbers through `evaluate`, at a
+/// configuration where no torque bound sits at its kink max(·, 0).
+#[test]
+fn cost_derivative_by_dual_numbers_matches_finite_differences() {
+    use num_dual::Dual64;
+    let base = artisan();
+    let q = mid_config(&base, &[0.5, 0.7, 0.45, 0.5]);
+    // C3 is off: at full speed on every joint Nv saturates here (see velocity_bounds tests).
+    let weights = CostWeights {
+        alpha: [0.5, 2.0, 1.0],
+        w: [1.0, 3.0, 0.0],
+    };
+    let run = |model: &Model| {
+        let mut data = Data::new(model);
+        let mut m = Metrics::<f64, 3>::new(model);
+        evaluate(
+            model,
+            &mut data,
+            &mut m,
+            &Settings::default(),
+            &weights,
+            &q,
+            &[0.0; 4],
+            Request::all(),
+        );
+        m
+    };
+    let flags = run(&base).flags;
+    assert!(
+        !flags.cannot_hold && !flags.torque_saturated && !flags.is_singular(),
+        "{flags:?}"
+    );
+    let cost = |model: &Model| run(model).cost;
+    let mut dual = base.cast::<Dual64>();
+    let x = dual.joints()[2].origin_translation.z.re;
+    dual.joints_mut()[2].origin_translation.z = Dual64::new(x, 1.0);
+    let mut data = Data::new(&dual);
+    let mut m = Metrics::<Dual64, 3>::new(&dual);
+    let qd: Vec<Dual64> = q.iter().map(|&v| Dual64::from(v)).collect();
+    evaluate(
+        &dual,
+        &mut data,
+        &mut m,
+        &Settings::default(),
+        &weights,
+        &qd,
+        &[Dual64::from(0.0); 4],
+        Request::all(),
+    );
+    let h = 1e-6;
+    let (mut p, mut mm) = (base.clone(), base.clone());
+    p.joints_mut()[2].origin_translation.z += h;
+    mm.joints_mut()[2].origin_translation.z -= h;
+    let fd = (cost(&p) - cost(&mm)) / (2.0 * h);
+    assert!(fd.abs() > 1e-3, "the link length must matter: {fd}");
+    assert!(
+        (m.cost.eps - fd).abs() < 1e-5 * fd.abs().max(1.0),
+        "{} vs {fd}",
+        m.cost.eps
+    );
+    // Same value as the f64 run (to rounding: Jacobi's exact-zero tests see the dual part).
+    assert!((m.cost.re - cost(&base)).abs() < 1e-12 * cost(&base));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Nothing non-finite leaves `evaluate` unflagged.
+    #[test]
+    fn unflagged_results_are_finite(u in proptest::collection::vec(0.0f64..1.0, 4)) {
+        let model = artisan();
+        let q = mid_config(&model, &u);
+        let m = eval::<3>(&model, &q, &[0.3, -0.2, 0.1, 0.4], &Settings::default());
+        if !m.flags.is_singular() {
+            let values = [m.norm_lambda, m.kappa_lambda, m.norm_e0, m.norm_ev, m.a_min, m.a_min_v, m.cost];
+            if !m.flags.torque_saturated && !m.flags.torque_saturated_at_speed {
+                prop_assert!(values.iter().all(|v| v.is_finite()), "{:?}", values);
+            }
+            prop_assert!(m.lambda.iter().chain(m.jbar.iter()).chain(m.n_t.iter()).all(|v| v.is_finite()));
+        }
+    }
+}

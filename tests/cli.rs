@@ -1,0 +1,789 @@
+//! End-to-end tests of the `artisan-design` binary: every command is run as a user would run
+//! it, from the workspace root, and its exit code, stdout and stderr are checked.
+//!
+//! Reference values: the closed forms in the header of `robots/planar2r/planar2r.urdf`, the
+//! masses in the header of `robots/test/branched.urdf`, and the PUMA 560 values of
+//! `../shared/reference/puma560-values.md` (computed by an independent rigid-body library).
+
+use serde::Deserialize;
+use serde_json::{json, Value};
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::Path;
+use std::process::Command;
+
+const PUMA: &str = "robots/puma560/puma560.urdf";
+const PLANAR: &str = "robots/planar2r/planar2r.urdf";
+const BRANCHED: &str = "robots/test/branched.urdf";
+const BAD_DIR: &str = "tests/fixtures/bad";
+const PUMA_Q0: &str = "0,0,0,0,0,0";
+const PUMA_TOTAL_MASS: f64 = 23.45;
+
+/// Runs the binary from the workspace root; returns (exit code, stdout, stderr).
+/// The exit code is -1 when the process was killed by a signal.
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_artisan-design"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        // Without RUST_BACKTRACE a panic prints the "run with `RUST_BACKTRACE=1`" note.
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("cannot start artisan-design");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).expect("stdout is not UTF-8"),
+        String::from_utf8(out.stderr).expect("stderr is not UTF-8"),
+    )
+}
+
+/// Runs a command that must succeed; returns its stdout.
+fn run_ok(args: &[&str]) -> String {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 0, "artisan-design {args:?} failed:\n{err}");
+    out
+}
+
+/// Runs a command that must succeed and print JSON; returns the parsed JSON.
+fn run_json(args: &[&str]) -> Value {
+    let out = run_ok(args);
+    serde_json::from_str(&out)
+        .unwrap_or_else(|e| panic!("artisan-design {args:?}: stdout is not JSON ({e}):\n{out}"))
+}
+
+/// What is wrong with the way a command refused bad input (empty when it did it right): the
+/// exit code must be 2, stdout empty, stderr free of panics and containing every needle.
+fn bad_input_problems(args: &[&str], needles: &[&str]) -> Vec<String> {
+    let (code, out, err) = run(args);
+    let mut problems = Vec::new();
+    if code != 2 {
+        problems.push(format!("exit code {code}, expected 2"));
+    }
+    if !out.is_empty() {
+        problems.push(format!("stdout is not empty: {out:?}"));
+    }
+    for bad in ["panicked", "RUST_BACKTRACE"] {
+        if err.contains(bad) {
+            problems.push(format!("stderr contains {bad:?}"));
+        }
+    }
+    for needle in needles {
+        if !err.contains(needle) {
+            problems.push(format!("stderr lacks {needle:?}"));
+        }
+    }
+    problems
+        .into_iter()
+        .map(|p| format!("artisan-design {args:?}: {p}; stderr: {err:?}"))
+        .collect()
+}
+
+/// Asserts that a command is refused as bad input (see `bad_input_problems`).
+fn assert_bad_input(args: &[&str], needles: &[&str]) {
+    let problems = bad_input_problems(args, needles);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
+    assert!(
+        (got - want).abs() <= tol,
+        "{what}: got {got}, expected {want} (difference {:e} > {tol:e})",
+        (got - want).abs()
+    );
+}
+
+fn assert_all_close(what: &str, got: &[f64], want: &[f64], tol: f64) {
+    assert_eq!(got.len(), want.len(), "{what}: length");
+    for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
+        assert_close(&format!("{what}[{i}]"), g, w, tol);
+    }
+}
+
+/// A JSON array of numbers.
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap_or_else(|| panic!("not a number: {x}")))
+        .collect()
+}
+
+/// A JSON matrix (a list of rows); checks its shape.
+fn matrix(v: &Value, rows: usize, cols: usize) -> Vec<Vec<f64>> {
+    let m: Vec<Vec<f64>> = v
+        .as_array()
+        .unwrap_or_else(|| panic!("not a matrix: {v}"))
+        .iter()
+        .map(numbers)
+        .collect();
+    assert_eq!(m.len(), rows, "row count of {v}");
+    for row in &m {
+        assert_eq!(row.len(), cols, "column count of {v}");
+    }
+    m
+}
+
+fn names(v: &Value) -> Vec<&str> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_str().unwrap_or_else(|| panic!("not a string: {x}")))
+        .collect()
+}
+
+/// The chain's actuator entry of `joint` in `inspect --json`.
+fn actuator<'a>(inspect: &'a Value, joint: &str) -> &'a Value {
+    inspect["chain"]["actuators"]
+        .as_array()
+        .expect("chain.actuators")
+        .iter()
+        .find(|a| a["joint"] == joint)
+        .unwrap_or_else(|| panic!("no actuator for {joint}"))
+}
+
+/// Writes `text` to `name` in `dir`; returns the path as a string.
+fn write_file(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    fs::write(&path, text).expect("cannot write a temporary file");
+    path.to_str()
+        .expect("temporary path is not UTF-8")
+        .to_string()
+}
+
+// ------------------------------------------------------------------------------------------
+// 1. Malformed robot and actuator files (tests/fixtures/bad/expected.toml)
+// ------------------------------------------------------------------------------------------
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BadCase {
+    urdf: String,
+    actuators: Option<String>,
+    tip: String,
+    expect: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BadCases {
+    case: Vec<BadCase>,
+}
+
+#[test]
+fn every_bad_fixture_exits_2_naming_the_file_and_the_culprit() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(BAD_DIR);
+    let text = fs::read_to_string(dir.join("expected.toml")).expect("expected.toml");
+    let cases: BadCases = toml::from_str(&text).expect("expected.toml does not parse");
+
+    // Every fixture in the folder has a case (a new fixture without one would go untested).
+    let covered: BTreeSet<String> = cases
+        .case
+        .iter()
+        .flat_map(|c| [Some(&c.urdf), c.actuators.as_ref()])
+        .flatten()
+        .cloned()
+        .collect();
+    for entry in fs::read_dir(&dir).expect("tests/fixtures/bad") {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        assert!(
+            name == "expected.toml" || covered.contains(&name),
+            "{BAD_DIR}/{name} has no [[case]] in expected.toml"
+        );
+    }
+
+    let mut problems = Vec::new();
+    for case in &cases.case {
+        let urdf = format!("{BAD_DIR}/{}", case.urdf);
+        let actuators = case.actuators.as_ref().map(|a| format!("{BAD_DIR}/{a}"));
+        let mut args = vec!["inspect", urdf.as_str(), "--tip", case.tip.as_str()];
+        if let Some(a) = &actuators {
+            args.extend(["--actuators", a.as_str()]);
+        }
+        let culprit = actuators.as_deref().unwrap_or(&urdf);
+        let file_name = Path::new(culprit).file_name().unwrap().to_str().unwrap();
+        problems.extend(bad_input_problems(&args, &[&case.expect, file_name]));
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+// ------------------------------------------------------------------------------------------
+// 2. inspect on the PUMA 560
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn inspect_puma_json_reports_mass_chain_and_actuators() {
+    let v = run_json(&["inspect", PUMA, "--tip", "link6", "--json"]);
+    assert_close(
+        "total_mass",
+        v["total_mass"].as_f64().unwrap(),
+        PUMA_TOTAL_MASS,
+        1e-12,
+    );
+    let chain = &v["chain"];
+    assert_eq!(chain["tip"], "link6");
+    assert_eq!(
+        names(&chain["joints"]),
+        ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6"]
+    );
+    let chain_mass = chain["total_mass"].as_f64().unwrap();
+    assert_close("chain.total_mass", chain_mass, PUMA_TOTAL_MASS, 1e-12);
+
+    // actuators.toml: joint2 gear_ratio = 107.815, rotor_inertia = 409e-6.
+    let reflected = actuator(&v, "joint2")["reflected_inertia"]
+        .as_f64()
+        .unwrap();
+    assert_close("joint2 G²Jm", reflected, 107.815_f64.powi(2) * 409e-6, 1e-9);
+
+    let file = v["actuator_file"].as_str().expect("actuator_file");
+    assert!(
+        file.starts_with("robots/puma560/actuators.toml") && file.contains("beside the URDF"),
+        "actuator_file = {file:?}"
+    );
+}
+
+#[test]
+fn inspect_puma_text_prints_the_total_mass() {
+    let out = run_ok(&["inspect", PUMA, "--tip", "link6"]);
+    assert!(out.contains("total mass 23.4500 kg"), "{out}");
+}
+
+#[test]
+fn no_actuators_ignores_the_file_beside_the_urdf() {
+    let v = run_json(&[
+        "inspect",
+        PUMA,
+        "--tip",
+        "link6",
+        "--no-actuators",
+        "--json",
+    ]);
+    assert_eq!(v["actuator_file"], Value::Null);
+    let reflected = actuator(&v, "joint2")["reflected_inertia"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(reflected, 0.0);
+}
+
+// ------------------------------------------------------------------------------------------
+// 3. metrics on the PUMA 560
+// ------------------------------------------------------------------------------------------
+
+/// Keys every configuration of `metrics` has (later issues may add more).
+const CONFIG_KEYS: [&str; 8] = ["q", "qd", "position", "J", "Jdot_qd", "A", "g", "b"];
+
+/// A(q) and g(q) of the PUMA 560 at the published reference configurations (puma560-values.md,
+/// reflected rotor inertia on the diagonal, printed to 6 decimals), and the wrist point.
+struct PumaReference {
+    q: [f64; 6],
+    a: [[f64; 6]; 6],
+    g: [f64; 6],
+    wrist: [f64; 3],
+}
+
+#[rustfmt::skip]
+const PUMA_REFERENCE: [PumaReference; 3] = [
+    PumaReference {
+        q: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        a: [
+            [4.273972, -0.110741, -0.134492, 0.001640, -0.000432, 0.000040],
+            [-0.110741, 6.796689, 0.305285, 0.000000, 0.001889, 0.000000],
+            [-0.134492, 0.305285, 1.178668, 0.000000, 0.001889, 0.000000],
+            [0.001640, 0.000000, 0.000000, 0.203994, 0.000000, 0.000040],
+            [-0.000432, 0.001889, 0.001889, 0.000000, 0.181694, 0.000000],
+            [0.000040, 0.000000, 0.000000, 0.000040, 0.000000, 0.205866],
+        ],
+        g: [0.0, -36.985809, 0.248929, 0.0, 0.0, 0.0],
+        wrist: [0.4115, 0.1501, 0.4331],
+    },
+    PumaReference {
+        q: [0.3, -0.7, 0.9, 0.2, -0.4, 0.6],
+        a: [
+            [
+                3.741867, -0.558937, -0.132452, 0.001155, -0.000182, 0.000039,
+            ],
+            [-0.558937, 7.389016, 0.601370, 0.000186, 0.002356, -0.000003],
+            [-0.132452, 0.601370, 1.178510, 0.000111, 0.001778, -0.000003],
+            [0.001155, 0.000186, 0.000111, 0.204024, 0.000000, 0.000037],
+            [-0.000182, 0.002356, 0.001778, 0.000000, 0.181694, 0.000000],
+            [0.000039, -0.000003, -0.000003, 0.000037, 0.000000, 0.205866],
+        ],
+        g: [0.0, -30.568710, -1.430227, -0.000434, 0.005716, 0.0],
+        wrist: [0.334345, 0.260542, 0.706673],
+    },
+    PumaReference {
+        q: [-1.0, 0.5, -1.2, 1.5, 0.8, -0.3],
+        a: [
+            [3.621160, 0.251157, -0.101067, 0.001578, -0.000460, 0.000023],
+            [0.251157, 6.114460, -0.036312, -0.000164, 0.000331, 0.000029],
+            [
+                -0.101067, -0.036312, 1.177702, -0.000993, 0.000065, 0.000029,
+            ],
+            [0.001578, -0.000164, -0.000993, 0.204098, 0.000000, 0.000028],
+            [-0.000460, 0.000331, 0.000065, 0.000000, 0.181694, 0.000000],
+            [0.000023, 0.000029, 0.000029, 0.000028, 0.000000, 0.205866],
+        ],
+        g: [0.0, -26.537220, 5.648326, -0.013024, -0.014604, 0.0],
+        wrist: [0.171908, 0.010077, 0.111160],
+    },
+];
+
+/// Tolerance for values printed to 6 decimals.
+const REF_TOL: f64 = 1.5e-6;
+
+#[test]
+fn metrics_puma_at_zero_has_the_documented_shape_and_mass_matrix() {
+    let v = run_json(&["metrics", PUMA, "--tip", "link6", "--q", PUMA_Q0, "--json"]);
+    let top: BTreeSet<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(top, BTreeSet::from(["joints", "configs"]));
+    assert_eq!(
+        names(&v["joints"]),
+        ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6"]
+    );
+    let configs = v["configs"].as_array().unwrap();
+    assert_eq!(configs.len(), 1);
+    let c = &configs[0];
+    for key in CONFIG_KEYS {
+        assert!(c.get(key).is_some(), "configuration lacks {key:?}: {c}");
+    }
+    assert_eq!(numbers(&c["q"]), [0.0; 6]);
+    assert_eq!(numbers(&c["qd"]), [0.0; 6]);
+    assert_eq!(numbers(&c["position"]).len(), 3);
+    assert_eq!(numbers(&c["Jdot_qd"]).len(), 3);
+    matrix(&c["J"], 3, 6);
+
+    let a = matrix(&c["A"], 6, 6);
+    let reference = &PUMA_REFERENCE[0];
+    let diagonal: Vec<f64> = (0..6).map(|i| a[i][i]).collect();
+    let expected: Vec<f64> = (0..6).map(|i| reference.a[i][i]).collect();
+    assert_all_close("diag A(0)", &diagonal, &expected, REF_TOL);
+    assert_all_close("g(0)", &numbers(&c["g"]), &reference.g, REF_TOL);
+}
+
+#[test]
+fn metrics_pose_task_gives_a_6x6_jacobian() {
+    let v = run_json(&[
+        "metrics", PUMA, "--tip", "link6", "--q", PUMA_Q0, "--task", "pose",
+    ]);
+    let c = &v["configs"][0];
+    matrix(&c["J"], 6, 6);
+    assert_eq!(numbers(&c["Jdot_qd"]).len(), 6);
+    assert_eq!(numbers(&c["position"]).len(), 3);
+}
+
+#[test]
+fn metrics_position_of_link4_at_zero_is_the_wrist_point() {
+    let v = run_json(&["metrics", PUMA, "--tip", "link4", "--q", "0,0,0,0"]);
+    let position = numbers(&v["configs"][0]["position"]);
+    assert_all_close("wrist", &position, &PUMA_REFERENCE[0].wrist, 1e-6);
+}
+
+#[test]
+fn metrics_puma_matches_every_published_reference_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let qs = |n: usize| {
+        let list: Vec<Value> = PUMA_REFERENCE
+            .iter()
+            .map(|r| json!({ "q": r.q[..n] }))
+            .collect();
+        Value::Array(list).to_string()
+    };
+    let six = write_file(dir.path(), "six.json", &qs(6));
+    let four = write_file(dir.path(), "four.json", &qs(4));
+
+    // The third configuration has q3 = -1.2, below joint3's lower limit: a warning, not an error.
+    let (code, out, err) = run(&["metrics", PUMA, "--tip", "link6", "--configs", &six]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("joint3") && err.contains("outside the limits"),
+        "no limit warning: {err:?}"
+    );
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let wrists = run_json(&["metrics", PUMA, "--tip", "link4", "--configs", &four]);
+    for (k, r) in PUMA_REFERENCE.iter().enumerate() {
+        let c = &v["configs"][k];
+        let a = matrix(&c["A"], 6, 6);
+        for (i, (row, want)) in a.iter().zip(&r.a).enumerate() {
+            assert_all_close(&format!("A(q{k}) row {i}"), row, want, REF_TOL);
+        }
+        assert_all_close(&format!("g(q{k})"), &numbers(&c["g"]), &r.g, REF_TOL);
+        let wrist = numbers(&wrists["configs"][k]["position"]);
+        assert_all_close(&format!("wrist(q{k})"), &wrist, &r.wrist, REF_TOL);
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// 4. Numbers read back exactly (planar 2R, closed form)
+// ------------------------------------------------------------------------------------------
+
+/// The number tokens of a JSON text, in order (the contents of strings are skipped; the
+/// output has no escaped quotes).
+fn number_tokens(text: &str) -> Vec<&str> {
+    let mut tokens = Vec::new();
+    let mut in_string = false;
+    let mut start = None;
+    for (i, ch) in text.char_indices() {
+        let part = !in_string && (ch.is_ascii_digit() || "+-.eE".contains(ch));
+        let first = !in_string && (ch.is_ascii_digit() || ch == '-');
+        match start {
+            None if first => start = Some(i),
+            Some(s) if !part => {
+                tokens.push(&text[s..i]);
+                start = None;
+            }
+            _ => {}
+        }
+        if ch == '"' {
+            in_string = !in_string;
+        }
+    }
+    tokens.extend(start.map(|s| &text[s..]));
+    tokens
+}
+
+/// Every number of a JSON value, in the order serde_json prints them.
+fn json_numbers(v: &Value, out: &mut Vec<serde_json::Number>) {
+    match v {
+        Value::Number(n) => out.push(n.clone()),
+        Value::Array(items) => items.iter().for_each(|x| json_numbers(x, out)),
+        Value::Object(map) => map.values().for_each(|x| json_numbers(x, out)),
+        _ => {}
+    }
+}
+
+/// The significant digits of a decimal number ("0.0120" and "1.2e-2" both give "12").
+fn significant_digits(s: &str) -> String {
+    let mantissa = s.split(['e', 'E']).next().unwrap();
+    let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+    digits
+        .trim_start_matches('0')
+        .trim_end_matches('0')
+        .to_string()
+}
+
+#[test]
+fn metrics_planar2r_mass_matrix_matches_the_closed_form_and_reads_back_exactly() {
+    let (q, qd) = ([0.7, -1.3], [0.4, 2.0]);
+    let out = run_ok(&[
+        "metrics", PLANAR, "--tip", "tip", "--q", "0.7,-1.3", "--qd", "0.4,2",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let c = &v["configs"][0];
+    assert_eq!(numbers(&c["q"]), q);
+    assert_eq!(numbers(&c["qd"]), qd);
+
+    let (l1, l2, m1, m2) = (1.0_f64, 0.8_f64, 2.0, 1.5);
+    let (c1, c2) = (l1 / 2.0, l2 / 2.0);
+    let (i1, i2) = (m1 * l1 * l1 / 12.0, m2 * l2 * l2 / 12.0);
+    let cos2 = q[1].cos();
+    let a11 = i1 + i2 + m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2.0 * l1 * c2 * cos2);
+    let a12 = i2 + m2 * (c2 * c2 + l1 * c2 * cos2);
+    let a22 = i2 + m2 * c2 * c2;
+    let a = matrix(&c["A"], 2, 2);
+    assert_all_close("A row 0", &a[0], &[a11, a12], 1e-13);
+    assert_all_close("A row 1", &a[1], &[a12, a22], 1e-13);
+
+    // Every printed number is the shortest text that reads back to the same f64.
+    let tokens = number_tokens(&out);
+    let mut parsed = Vec::new();
+    json_numbers(&v, &mut parsed);
+    assert_eq!(tokens.len(), parsed.len(), "number tokens of {out}");
+    for (token, n) in tokens.iter().zip(&parsed) {
+        let Some(x) = n.as_f64().filter(|_| n.is_f64()) else {
+            continue;
+        };
+        assert_eq!(serde_json::to_string(&x).unwrap(), *token, "re-serialized");
+        assert_eq!(
+            token.parse::<f64>().unwrap().to_bits(),
+            x.to_bits(),
+            "{token}"
+        );
+        let shortest = significant_digits(&format!("{x:e}"));
+        assert_eq!(
+            significant_digits(token),
+            shortest,
+            "{token} is not shortest"
+        );
+    }
+    assert!(tokens.len() > 20, "too few numbers checked: {tokens:?}");
+}
+
+// ------------------------------------------------------------------------------------------
+// 5. --configs FILE.json
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn metrics_configs_file_gives_one_entry_per_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_file(
+        dir.path(),
+        "configs.json",
+        r#"[{"q": [0.1, 0.2], "qd": [1.0, -0.5]}, {"q": [0.5, -0.3]}]"#,
+    );
+    let v = run_json(&["metrics", PLANAR, "--tip", "tip", "--configs", &file]);
+    let configs = v["configs"].as_array().unwrap();
+    assert_eq!(configs.len(), 2);
+    assert_eq!(numbers(&configs[0]["q"]), [0.1, 0.2]);
+    assert_eq!(numbers(&configs[0]["qd"]), [1.0, -0.5]);
+    assert_eq!(numbers(&configs[1]["q"]), [0.5, -0.3]);
+    assert_eq!(numbers(&configs[1]["qd"]), [0.0, 0.0]);
+
+    // The same configuration given with --q gives the same entry.
+    let single = run_json(&["metrics", PLANAR, "--tip", "tip", "--q", "0.5,-0.3"]);
+    assert_eq!(single["configs"][0], configs[1]);
+}
+
+#[test]
+fn metrics_malformed_configs_file_exits_2_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("wrong_length.json", r#"[{"q": [0.1, 0.2, 0.3]}]"#),
+        (
+            "wrong_qd_length.json",
+            r#"[{"q": [0.1, 0.2], "qd": [1.0]}]"#,
+        ),
+        ("second_wrong.json", r#"[{"q": [0.1, 0.2]}, {"q": [0.1]}]"#),
+        ("not_json.json", "this is not JSON"),
+        ("empty_list.json", "[]"),
+        ("empty_file.json", ""),
+        ("string_in_q.json", r#"[{"q": [0.1, "a"]}]"#),
+        ("not_a_list.json", r#"{"q": [0.1, 0.2]}"#),
+        (
+            "unknown_key.json",
+            r#"[{"q": [0.1, 0.2], "qdd": [0.0, 0.0]}]"#,
+        ),
+    ];
+    for (name, text) in cases {
+        let file = write_file(dir.path(), name, text);
+        assert_bad_input(
+            &["metrics", PLANAR, "--tip", "tip", "--configs", &file],
+            &[name],
+        );
+    }
+    let missing = dir.path().join("missing.json");
+    let missing = missing.to_str().unwrap();
+    assert_bad_input(
+        &["metrics", PLANAR, "--tip", "tip", "--configs", missing],
+        &["missing.json"],
+    );
+}
+
+// ------------------------------------------------------------------------------------------
+// 6. Bad options
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn bad_options_exit_2_without_panicking() {
+    // (command line, split at spaces; substrings stderr must contain)
+    let m = format!("metrics {PUMA} --tip link6");
+    let cases: Vec<(String, &[&str])> = vec![
+        (format!("{m} --q 1,abc"), &["abc"]),
+        (format!("{m} --q 0,0,0"), &["--q", "6 joints"]),
+        (format!("{m} --q 0,0,0,0,0,0,0"), &["--q", "6 joints"]),
+        (format!("{m} --q {PUMA_Q0} --qd 0,0"), &["--qd"]),
+        (format!("{m} --q 0,0,0,0,0,nan"), &["nan"]),
+        (format!("{m} --qd {PUMA_Q0}"), &["--q"]),
+        (m.clone(), &["--q", "--configs"]),
+        (format!("{m} --q {PUMA_Q0} --point 1,2"), &["--point"]),
+        (format!("{m} --q {PUMA_Q0} --task nosuch"), &["nosuch"]),
+        (format!("{m} --q {PUMA_Q0} --lock joint4"), &["joint4"]),
+        (format!("{m} --q {PUMA_Q0} --lock nosuch=0"), &["nosuch"]),
+        (
+            format!("{m} --q 0,0,0,0,0 --lock joint2=99"),
+            &["joint2", "99"],
+        ),
+        (format!("{m} --q 0,0,0,0,0 --lock joint2=x"), &["joint2"]),
+        (format!("metrics {PUMA} --tip nosuch --q 0"), &["nosuch"]),
+        (format!("inspect {PUMA} --tip nosuch"), &["nosuch"]),
+        (
+            format!("inspect {PUMA} --tip link6 --lock nosuch=0"),
+            &["nosuch"],
+        ),
+        ("inspect robots/none/none.urdf".into(), &["none.urdf"]),
+        (
+            "metrics robots/none/none.urdf --tip l --q 0".into(),
+            &["none.urdf"],
+        ),
+        (format!("metrics {PUMA} --q {PUMA_Q0}"), &["--tip"]),
+        (format!("metrics {BRANCHED} --q 0,0,0"), &["--tip"]),
+        (
+            format!("inspect {PUMA} --actuators robots/none/a.toml"),
+            &["a.toml"],
+        ),
+        ("frobnicate".into(), &["frobnicate"]),
+    ];
+    let problems: Vec<String> = cases
+        .iter()
+        .flat_map(|(line, needles)| {
+            let args: Vec<&str> = line.split(' ').collect();
+            bad_input_problems(&args, needles)
+        })
+        .collect();
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn lock_errors_name_the_urdf_not_input() {
+    for lock in ["nosuch=0", "joint2=99"] {
+        let (code, _, err) = run(&["inspect", PUMA, "--tip", "link6", "--lock", lock]);
+        assert_eq!(code, 2);
+        assert!(!err.contains("<input>"), "{err}");
+        assert!(err.contains("puma560.urdf"), "{err}");
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// 7. Locked joints
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn locking_the_puma_wrist_leaves_a_3_joint_chain_with_the_same_mass() {
+    let locks = [
+        "--lock", "joint4=0", "--lock", "joint5=0", "--lock", "joint6=0",
+    ];
+    let mut args = vec!["inspect", PUMA, "--tip", "link6", "--json"];
+    args.extend(locks);
+    let v = run_json(&args);
+    let chain = &v["chain"];
+    assert_eq!(names(&chain["joints"]), ["joint1", "joint2", "joint3"]);
+    assert_eq!(
+        chain["locked"],
+        json!([
+            {"joint": "joint4", "value": 0.0},
+            {"joint": "joint5", "value": 0.0},
+            {"joint": "joint6", "value": 0.0},
+        ])
+    );
+    let mass = chain["total_mass"].as_f64().unwrap();
+    assert_close("locked total_mass", mass, PUMA_TOTAL_MASS, 1e-12);
+
+    // metrics on the locked chain: a 3×3 A equal to the top-left block of the full A at the
+    // same configuration (the wrist held at 0 carries the same mass either way).
+    let mut args = vec!["metrics", PUMA, "--tip", "link6", "--q", "0.3,-0.7,0.9"];
+    args.extend(locks);
+    let locked = run_json(&args);
+    let q6 = "0.3,-0.7,0.9,0,0,0";
+    let full = run_json(&["metrics", PUMA, "--tip", "link6", "--q", q6]);
+    let a3 = matrix(&locked["configs"][0]["A"], 3, 3);
+    let a6 = matrix(&full["configs"][0]["A"], 6, 6);
+    for (i, (row, full_row)) in a3.iter().zip(&a6).enumerate() {
+        assert_all_close(&format!("locked A row {i}"), row, &full_row[..3], 1e-12);
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// 8. Help
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn help_exits_0_with_examples() {
+    for args in [
+        &["--help"][..],
+        &["metrics", "--help"],
+        &["inspect", "--help"],
+    ] {
+        let out = run_ok(args);
+        assert!(out.contains("Example"), "artisan-design {args:?}:\n{out}");
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// 9. Determinism
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn identical_runs_give_byte_identical_output() {
+    let commands = [
+        format!(
+            "metrics {PUMA} --tip link6 --q 0.3,-0.7,0.9,0.2,-0.4,0.6 --qd 0.5,-1,0.25,2,-0.3,1.5 \
+             --task pose --point 0.01,0.02,0.1"
+        ),
+        format!("inspect {BRANCHED} --tip finger_left --json"),
+    ];
+    for line in &commands {
+        let args: Vec<&str> = line.split_whitespace().collect();
+        let first = run_ok(&args);
+        assert!(!first.is_empty());
+        assert_eq!(first, run_ok(&args), "artisan-design {line}");
+    }
+}
+
+// ------------------------------------------------------------------------------------------
+// 10. The branched test arm
+// ------------------------------------------------------------------------------------------
+
+/// Link masses from the header comment of robots/test/branched.urdf (kg; 0 without <inertial>).
+const BRANCHED_MASSES: [(&str, f64); 10] = [
+    ("world", 0.0),
+    ("base_link", 5.0),
+    ("l1", 2.0),
+    ("l2", 1.5),
+    ("sensor_link", 0.3),
+    ("l3", 1.0),
+    ("palm", 0.4),
+    ("finger_left", 0.1),
+    ("finger_right", 0.1),
+    ("tool0", 0.0),
+];
+const BRANCHED_LEAVES: [&str; 4] = ["sensor_link", "finger_left", "finger_right", "tool0"];
+
+#[test]
+fn inspect_branched_without_tip_lists_the_end_links() {
+    let out = run_ok(&["inspect", BRANCHED]);
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("end links:"))
+        .unwrap_or_else(|| panic!("no `end links:` line:\n{out}"));
+    for leaf in BRANCHED_LEAVES {
+        assert!(line.contains(leaf), "{leaf} missing from {line:?}");
+    }
+
+    let v = run_json(&["inspect", BRANCHED, "--json"]);
+    let leaves: BTreeSet<&str> = names(&v["leaves"]).into_iter().collect();
+    assert_eq!(leaves, BTreeSet::from(BRANCHED_LEAVES));
+    assert_eq!(v["chain"], Value::Null);
+}
+
+#[test]
+fn inspect_branched_with_a_finger_tip_counts_every_link_mass() {
+    let comment_total: f64 = BRANCHED_MASSES.iter().map(|(_, m)| m).sum();
+    assert_close("comment total", comment_total, 10.4, 1e-12);
+
+    let v = run_json(&["inspect", BRANCHED, "--tip", "finger_left", "--json"]);
+    for (name, mass) in BRANCHED_MASSES {
+        let link = v["links"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|l| l["name"] == name)
+            .unwrap_or_else(|| panic!("link {name} missing"));
+        assert_close(name, link["mass"].as_f64().unwrap(), mass, 1e-12);
+    }
+    let chain = &v["chain"];
+    assert_eq!(chain["tip"], "finger_left");
+    assert_eq!(
+        names(&chain["joints"]),
+        ["joint1", "joint2", "joint3", "finger_left_joint"]
+    );
+    let total = chain["total_mass"].as_f64().unwrap();
+    assert_close("chain total_mass", total, comment_total, 1e-12);
+    assert_close(
+        "total_mass",
+        v["total_mass"].as_f64().unwrap(),
+        comment_total,
+        1e-12,
+    );
+
+    // The header: mass moved by joint1 = 5.4 kg, by joint2 = 3.4 kg, by joint3 = 1.6 kg.
+    let tool = run_json(&["inspect", BRANCHED, "--tip", "tool0", "--json"]);
+    assert_eq!(
+        names(&tool["chain"]["joints"]),
+        ["joint1", "joint2", "joint3"]
+    );
+    let bodies: Vec<f64> = tool["chain"]["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["mass"].as_f64().unwrap())
+        .collect();
+    let moved: Vec<f64> = (0..3).map(|k| bodies[k..].iter().sum()).collect();
+    assert_all_close("mass moved by each joint", &moved, &[5.4, 3.4, 1.6], 1e-12);
+}
