@@ -31,7 +31,7 @@ fn motion_axis<T: Scalar>(model: &Model<T>, data: &Data<T>, i: usize) -> Spatial
 }
 
 /// Recursive Newton-Euler inverse dynamics: Γ = A(q) q̈ + b(q, q̇) + g(q), with the reflected
-/// rotor inertia G²·Jm·q̈ included. `gravity_on = false` drops g(q).
+/// rotor inertia G²·Jm·q̈ included. `gravity_on = false` drops g(q); an empty `qdd` means q̈ = 0.
 ///
 /// Requires [`crate::forward_kinematics`] at q; writes `data.tau` and the spatial scratch.
 pub fn rnea_with<T: Scalar>(
@@ -43,7 +43,7 @@ pub fn rnea_with<T: Scalar>(
 ) {
     let n = model.nq();
     assert!(
-        qd.len() == n && qdd.len() == n,
+        qd.len() == n && (qdd.len() == n || qdd.is_empty()),
         "qd/qdd have the wrong length"
     );
     let g = if gravity_on {
@@ -58,7 +58,11 @@ pub fn rnea_with<T: Scalar>(
         let vj = (s.0 * qd[i], s.1 * qd[i]);
         v = (v.0 + vj.0, v.1 + vj.1);
         let c = cross_motion(&v, &vj);
-        a = (a.0 + s.0 * qdd[i] + c.0, a.1 + s.1 * qdd[i] + c.1);
+        a = if qdd.is_empty() {
+            (a.0 + c.0, a.1 + c.1)
+        } else {
+            (a.0 + s.0 * qdd[i] + c.0, a.1 + s.1 * qdd[i] + c.1)
+        };
         let b = &data.bodies[i];
         let m = model.bodies[i].inertia.mass;
         let ia = inertia_times(m, &b.first_moment, &b.inertia_origin, &a);
@@ -73,7 +77,10 @@ pub fn rnea_with<T: Scalar>(
         let fi = data.force[i];
         f = (f.0 + fi.0, f.1 + fi.1);
         let s = motion_axis(model, data, i);
-        data.tau[i] = s.0.dot(&f.0) + s.1.dot(&f.1) + model.joints[i].actuator.armature() * qdd[i];
+        data.tau[i] = s.0.dot(&f.0) + s.1.dot(&f.1);
+        if !qdd.is_empty() {
+            data.tau[i] += model.joints[i].actuator.armature() * qdd[i];
+        }
     }
 }
 
@@ -106,14 +113,7 @@ pub fn gravity<T: Scalar>(model: &Model<T>, data: &mut Data<T>) {
 ///
 /// Requires [`crate::forward_kinematics`]; writes `data.coriolis` (and `data.tau`).
 pub fn coriolis_centrifugal<T: Scalar>(model: &Model<T>, data: &mut Data<T>, qd: &[T]) {
-    let zero = [T::zero(); 32];
-    let n = model.nq();
-    if n <= zero.len() {
-        rnea_with(model, data, qd, &zero[..n], false);
-    } else {
-        let z = vec![T::zero(); n];
-        rnea_with(model, data, qd, &z, false);
-    }
+    rnea_with(model, data, qd, &[], false);
     data.coriolis.copy_from(&data.tau);
 }
 

@@ -126,6 +126,21 @@ pub fn jdot_qd<T: Scalar>(
     Vector6::new(lin.x, lin.y, lin.z, wd.x, wd.y, wd.z)
 }
 
+/// Classical acceleration of the operational point `data.op_position` (set by [`jacobian`] at
+/// the same q) and angular acceleration of the tip body, world axes, from the spatial velocity
+/// and acceleration of the last body left by the last [`crate::rnea_with`] call. After
+/// `coriolis_centrifugal(q̇)` (q̈ = 0, no gravity) this is J̇q̇, without a second pass.
+pub fn point_acceleration_from_rnea<T: Scalar>(data: &Data<T>) -> Vector6<T> {
+    let (Some(&(w, v_o)), Some(&(wd, a_o))) = (data.velocity.last(), data.acceleration.last())
+    else {
+        return Vector6::zeros();
+    };
+    let o = data.op_position;
+    let v_point = v_o + w.cross(&o);
+    let lin = a_o + wd.cross(&o) + w.cross(&v_point);
+    Vector6::new(lin.x, lin.y, lin.z, wd.x, wd.y, wd.z)
+}
+
 /// Spatial joint velocity S q̇ at the world origin.
 #[inline(always)]
 pub(crate) fn joint_motion<T: Scalar>(

@@ -39,6 +39,8 @@ pub use dynamics::{
     coriolis_centrifugal, crba, gravity, joint_moving_no_mass, kinetic_energy, rnea, rnea_with,
 };
 pub use error::{ErrorKind, Location, ModelError};
-pub use kinematics::{forward_kinematics, jacobian, jdot_qd, operational_frame};
+pub use kinematics::{
+    forward_kinematics, jacobian, jdot_qd, operational_frame, point_acceleration_from_rnea,
+};
 pub use model::{lit, Actuator, Body, Inertia, Joint, JointKind, Model, Scalar};
 pub use urdf::{ChainOptions, JointDesc, LinkDesc, RobotDescription, UrdfJointType};

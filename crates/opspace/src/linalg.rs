@@ -78,6 +78,55 @@ pub fn symmetric_eigen<T: Scalar, const M: usize>(
     w
 }
 
+/// Eigenvalues (ascending) of a symmetric m×m matrix: closed forms for m = 2 and m = 3
+/// (the trigonometric solution of the characteristic cubic), Jacobi otherwise. The absolute
+/// error is of the order of ε·‖A‖, as for any backward-stable method. The input must be finite.
+pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> SVector<T, M> {
+    let mut w = SVector::<T, M>::zeros();
+    if M == 2 {
+        let (p, q, r) = (a[(0, 0)], a[(1, 1)], a[(1, 0)]);
+        let mean = (p + q) * lit(0.5);
+        let d = ((p - q) * lit(0.5)).hypot(r);
+        w[0] = mean - d;
+        w[1] = mean + d;
+        return w;
+    }
+    if M != 3 {
+        return symmetric_eigen(a, None);
+    }
+    let (a00, a11, a22) = (a[(0, 0)], a[(1, 1)], a[(2, 2)]);
+    let (a10, a20, a21) = (a[(1, 0)], a[(2, 0)], a[(2, 1)]);
+    let off = a10 * a10 + a20 * a20 + a21 * a21;
+    let third: T = lit(1.0 / 3.0);
+    let q = (a00 + a11 + a22) * third;
+    let (b00, b11, b22) = (a00 - q, a11 - q, a22 - q);
+    let p2 = (b00 * b00 + b11 * b11 + b22 * b22 + off + off) * lit(1.0 / 6.0);
+    if p2 <= T::zero() {
+        w.fill(q);
+        return w;
+    }
+    let p = p2.sqrt();
+    // det(B)/2 with B = (A − qI)/p, clamped to [−1, 1] against rounding.
+    let det_b = b00 * (b11 * b22 - a21 * a21) - a10 * (a10 * b22 - a21 * a20)
+        + a20 * (a10 * a21 - b11 * a20);
+    let r = det_b / (p2 * p * lit(2.0));
+    let r = if r < -T::one() {
+        -T::one()
+    } else if r > T::one() {
+        T::one()
+    } else {
+        r
+    };
+    let phi = r.acos() * third;
+    let two_pi_3: T = lit(2.0 * std::f64::consts::PI / 3.0);
+    let l_max = q + p * lit::<T>(2.0) * phi.cos();
+    let l_min = q + p * lit::<T>(2.0) * (phi + two_pi_3).cos();
+    w[0] = l_min;
+    w[1] = q * lit(3.0) - l_min - l_max;
+    w[2] = l_max;
+    w
+}
+
 /// Determinant of the leading k×k block of `a` (k ≤ 6) by Gaussian elimination with partial
 /// pivoting.
 pub fn det<T: Scalar>(mut a: [[T; 6]; 6], k: usize) -> T {

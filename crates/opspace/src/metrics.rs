@@ -1,10 +1,10 @@
 //! The per-configuration operational-space metrics (SPEC §2-§4) into a reusable buffer.
 
-use crate::linalg::{det, symmetric_eigen};
+use crate::linalg::{det, symmetric_eigen, symmetric_eigenvalues};
 use crate::settings::{CostWeights, GravityBound, Norm, Request, Settings};
 use artisan_dynamics::{
-    coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, jdot_qd, lit, Data, Model,
-    Scalar,
+    coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, lit,
+    point_acceleration_from_rnea, Data, Model, Scalar,
 };
 use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn, OMatrix, SMatrix, SVector, Vector3};
 
@@ -130,6 +130,7 @@ pub struct Metrics<T: Scalar, const M: usize> {
     qd_s: Vec<T>,
     centres_v: Vec<SVector<T, M>>,
     normals: Vec<SVector<T, M>>,
+    dirs: Vec<SVector<T, M>>,
     rows: [usize; M],
 }
 
@@ -198,6 +199,7 @@ impl<T: Scalar, const M: usize> Metrics<T, M> {
             qd_s: vec![z; n],
             centres_v: vec![SVector::zeros(); 1usize << n.saturating_sub(1)],
             normals: Vec::with_capacity(combos),
+            dirs: vec![SVector::zeros(); n],
             rows,
         }
     }
@@ -257,10 +259,45 @@ fn norm_and_kappa<T: Scalar, const M: usize>(sigma: &SVector<T, M>, norm: Norm) 
     }
 }
 
+/// Bᵀ B for an n×m matrix B (m×m, symmetric), by plain loops that unroll over the fixed m.
+#[inline]
+fn gram<T: Scalar, const M: usize>(b: &OMatrix<T, Dyn, Const<M>>) -> SMatrix<T, M, M> {
+    let mut g = SMatrix::<T, M, M>::zeros();
+    for i in 0..b.nrows() {
+        let row = SVector::<T, M>::from_fn(|a, _| b[(i, a)]);
+        for c in 0..M {
+            for a in c..M {
+                g[(a, c)] += row[a] * row[c];
+            }
+        }
+    }
+    for c in 0..M {
+        for a in c + 1..M {
+            g[(c, a)] = g[(a, c)];
+        }
+    }
+    g
+}
+
+/// Bᵀ v for an n×m matrix B and an n-vector v.
+#[inline]
+fn tr_mul_vec<T: Scalar, const M: usize>(
+    b: &OMatrix<T, Dyn, Const<M>>,
+    v: &DVector<T>,
+) -> SVector<T, M> {
+    let mut r = SVector::<T, M>::zeros();
+    for i in 0..b.nrows() {
+        for a in 0..M {
+            r[a] += b[(i, a)] * v[i];
+        }
+    }
+    r
+}
+
 /// Singular values (ascending) of the m×n matrix whose transpose is `at` (n×m).
 fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) -> SVector<T, M> {
-    let gram: SMatrix<T, M, M> = at.tr_mul(at);
-    symmetric_eigen(&gram, None).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() })
+    let gram: SMatrix<T, M, M> = gram(at);
+    symmetric_eigenvalues(&gram).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() })
 }
 
 /// The task weighting W (SPEC §3): 1 on the linear rows, L on the angular rows (m = 6).
@@ -308,13 +345,13 @@ pub fn evaluate<T: Scalar, const M: usize>(
         }
     }
     // Conditioning of WJ.
-    let mut wjjw: SMatrix<T, M, M> = out.jt.tr_mul(&out.jt);
+    let mut wjjw: SMatrix<T, M, M> = gram(&out.jt);
     for a in 0..M {
         for c in 0..M {
             wjjw[(a, c)] *= w_row(out.rows[a], length) * w_row(out.rows[c], length);
         }
     }
-    let s2 = symmetric_eigen(&wjjw, None);
+    let s2 = symmetric_eigenvalues(&wjjw);
     out.sigma_j = s2.map(|x| if x > T::zero() { x.sqrt() } else { T::zero() });
     let (smin, smax) = (out.sigma_j[0], out.sigma_j[M - 1]);
     out.conditioning = if smax > T::zero() {
@@ -352,31 +389,57 @@ pub fn evaluate<T: Scalar, const M: usize>(
             return;
         }
     }
-    out.y.copy_from(&out.jt);
-    out.chol.solve_lower_triangular_mut(&mut out.y);
-    out.lambda_inv = out.y.tr_mul(&out.y);
-    out.et.copy_from(&out.y);
-    out.chol.tr_solve_lower_triangular_mut(&mut out.et);
+    // Forward substitution L Y = Jᵀ, row by row (each row is an m-vector).
+    for i in 0..n {
+        let mut row = SVector::<T, M>::from_fn(|a, _| out.jt[(i, a)]);
+        for k in 0..i {
+            let l = out.chol[(i, k)];
+            for a in 0..M {
+                row[a] -= l * out.y[(k, a)];
+            }
+        }
+        let d = out.chol[(i, i)];
+        for a in 0..M {
+            out.y[(i, a)] = row[a] / d;
+        }
+    }
+    out.lambda_inv = gram(&out.y);
+    if req.jbar || req.polytope || req.accel {
+        // Back substitution Lᵀ Eᵀ = Y.
+        for i in (0..n).rev() {
+            let mut row = SVector::<T, M>::from_fn(|a, _| out.y[(i, a)]);
+            for k in i + 1..n {
+                let l = out.chol[(k, i)];
+                for a in 0..M {
+                    row[a] -= l * out.et[(k, a)];
+                }
+            }
+            let d = out.chol[(i, i)];
+            for a in 0..M {
+                out.et[(i, a)] = row[a] / d;
+            }
+        }
+    }
 
     if req.lambda {
-        // Λ = V diag(1/μ) Vᵀ from the eigen-decomposition of Λ⁻¹ (μ ascending).
-        let mut v = SMatrix::<T, M, M>::identity();
-        let mu = symmetric_eigen(&out.lambda_inv, Some(&mut v));
-        if mu[0] <= T::zero() {
+        // Λ = (Λ⁻¹)⁻¹ by Cholesky; its eigenvalues are 1/μ for the eigenvalues μ of Λ⁻¹.
+        let mu = symmetric_eigenvalues(&out.lambda_inv);
+        // Λ⁻¹ is positive definite (μ_min > 0); nalgebra inverts m ≤ 4 in closed form.
+        let Some(lambda) = (mu[0] > T::zero())
+            .then(|| out.lambda_inv.try_inverse())
+            .flatten()
+        else {
             out.flags.kinematic_singularity = true;
             return;
-        }
-        out.lambda = SMatrix::zeros();
+        };
+        out.lambda = (lambda + lambda.transpose()) * lit::<T>(0.5);
         for k in 0..M {
-            let col = v.column(k);
-            out.lambda += col * col.transpose() * (T::one() / mu[k]);
-            // Λ's eigenvalues ascending are 1/μ descending.
             out.lambda_eigenvalues[M - 1 - k] = T::one() / mu[k];
         }
         if req.ellipsoid {
-            for k in 0..M {
-                out.lambda_eigenvectors.set_column(M - 1 - k, &v.column(k));
-            }
+            let mut v = SMatrix::<T, M, M>::identity();
+            symmetric_eigen(&out.lambda, Some(&mut v));
+            out.lambda_eigenvectors = v;
         }
         let (nl, kl) = norm_and_kappa(&out.lambda_eigenvalues, settings.norm);
         out.norm_lambda = nl;
@@ -386,12 +449,14 @@ pub fn evaluate<T: Scalar, const M: usize>(
         out.computed.ellipsoid = req.ellipsoid;
     }
 
-    gravity(model, data);
-    out.g.copy_from(&data.gravity);
+    if req.jbar || req.polytope || req.accel {
+        gravity(model, data);
+        out.g.copy_from(&data.gravity);
+    }
     if req.jbar {
         // J̄ = Eᵀ Λ; p = J̄ᵀ g; ḡ = Jᵀ p; Nᵀ = I − Jᵀ J̄ᵀ.
         out.et.mul_to(&out.lambda, &mut out.jbar);
-        out.p = out.jbar.tr_mul(&out.g);
+        out.p = tr_mul_vec(&out.jbar, &out.g);
         out.jt.mul_to(&out.p, &mut out.gbar);
         for i in 0..n {
             for k in 0..n {
@@ -407,9 +472,9 @@ pub fn evaluate<T: Scalar, const M: usize>(
     if req.mu {
         coriolis_centrifugal(model, data, qd);
         out.b.copy_from(&data.coriolis);
-        let h6 = jdot_qd(model, data, qd, &point);
+        let h6 = point_acceleration_from_rnea(data);
         out.h = SVector::from_fn(|a, _| h6[out.rows[a]]);
-        out.mu = out.jbar.tr_mul(&out.b) - out.lambda * out.h;
+        out.mu = tr_mul_vec(&out.jbar, &out.b) - out.lambda * out.h;
         out.jt.mul_to(&out.mu, &mut out.bbar);
         out.computed.mu = true;
     }
@@ -433,7 +498,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
         out.computed.accel = true;
     }
     if req.velocity {
-        velocity_bounds(model, data, out, settings, &point, req.polytope_velocity);
+        velocity_bounds(model, data, out, settings, req.polytope_velocity);
         out.computed.velocity = true;
     }
     if req.polytope || req.polytope_velocity {
@@ -449,9 +514,15 @@ pub fn evaluate<T: Scalar, const M: usize>(
         out.computed.polytope_velocity = req.polytope_velocity;
     }
     if req.manipulability {
-        out.manipulability = singular_values(&out.et)
-            .iter()
-            .fold(T::one(), |a, &s| a * s);
+        let gram: SMatrix<T, M, M> = gram(&out.et);
+        let mut a = [[T::zero(); 6]; 6];
+        for (r, row) in a.iter_mut().enumerate().take(M) {
+            for (c, x) in row.iter_mut().enumerate().take(M) {
+                *x = gram[(r, c)];
+            }
+        }
+        let d = det(a, M);
+        out.manipulability = if d > T::zero() { d.sqrt() } else { T::zero() };
         out.manipulability_torque = out.sigma_e0.iter().fold(T::one(), |a, &s| a * s);
         out.computed.manipulability = true;
     }
@@ -488,7 +559,6 @@ fn velocity_bounds<T: Scalar, const M: usize>(
     data: &mut Data<T>,
     out: &mut Metrics<T, M>,
     settings: &Settings,
-    point: &Vector3<T>,
     keep_centres: bool,
 ) {
     let n = model.nq();
@@ -506,9 +576,9 @@ fn velocity_bounds<T: Scalar, const M: usize>(
             out.qd_s[i] = s * rho * model.joints()[i].actuator.max_speed;
         }
         coriolis_centrifugal(model, data, &out.qd_s);
-        let h6 = jdot_qd(model, data, &out.qd_s, point);
+        let h6 = point_acceleration_from_rnea(data);
         let h = SVector::<T, M>::from_fn(|a, _| h6[out.rows[a]]);
-        let mu = out.jbar.tr_mul(&data.coriolis) - out.lambda * h;
+        let mu = tr_mul_vec(&out.jbar, &data.coriolis) - out.lambda * h;
         let mut centre = SVector::<T, M>::zeros();
         for i in 0..n {
             let mut bbar_i = T::zero();
@@ -563,7 +633,11 @@ fn polytope<T: Scalar, const M: usize>(
     let n = model.nq();
     // Directions d_i = W E[:, i] (rows of Eᵀ, W-scaled).
     let rows = out.rows;
-    let dir = |i: usize| SVector::<T, M>::from_fn(|a, _| out.et[(i, a)] * w_row(rows[a], length));
+    for i in 0..n {
+        out.dirs[i] = SVector::<T, M>::from_fn(|a, _| out.et[(i, a)] * w_row(rows[a], length));
+    }
+    let dirs = &out.dirs;
+    let dir = |i: usize| dirs[i];
     out.normals.clear();
     let k = M - 1;
     let mut idx = [0usize; 6];
@@ -572,13 +646,27 @@ fn polytope<T: Scalar, const M: usize>(
     }
     let tiny: T = lit(1e-12);
     loop {
-        // Generalized cross product of the k directions: u_j = (−1)^j det(D without column j).
+        // Generalized cross product of the k directions: u_j = (−1)^j det(D without column j)
+        // (for m = 3 the cross product, for m = 2 the perpendicular).
         let mut u = SVector::<T, M>::zeros();
         let mut scale = T::one();
         for &i in &idx[..k] {
             scale *= dir(i).norm();
         }
+        if M == 3 {
+            let (d0, d1) = (dir(idx[0]), dir(idx[1]));
+            u[0] = d0[1] * d1[2] - d0[2] * d1[1];
+            u[1] = d0[2] * d1[0] - d0[0] * d1[2];
+            u[2] = d0[0] * d1[1] - d0[1] * d1[0];
+        } else if M == 2 {
+            let d0 = dir(idx[0]);
+            u[0] = d0[1];
+            u[1] = -d0[0];
+        }
         for j in 0..M {
+            if M <= 3 {
+                break;
+            }
             let mut a = [[T::zero(); 6]; 6];
             for (r, &i) in idx[..k].iter().enumerate() {
                 let d = dir(i);

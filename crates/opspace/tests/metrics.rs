@@ -231,7 +231,12 @@ fn planar_2r_lambda_closed_form_and_singularity() {
         Request::all(),
     );
     assert!(m.flags.kinematic_singularity && !m.computed.lambda);
-    assert!(m.conditioning.is_finite() && m.conditioning < 1e-12);
+    // r comes from the Gram matrix W J Jᵀ W, so its floor at an exact singularity is about √ε.
+    assert!(
+        m.conditioning.is_finite() && m.conditioning < 1e-7,
+        "{}",
+        m.conditioning
+    );
 }
 
 /// Unit directions spread evenly on the sphere (Fibonacci lattice).
@@ -484,5 +489,26 @@ proptest! {
             }
             prop_assert!(m.lambda.iter().chain(m.jbar.iter()).chain(m.n_t.iter()).all(|v| v.is_finite()));
         }
+    }
+}
+
+proptest! {
+    /// The closed-form 2×2 and 3×3 eigenvalues agree with nalgebra's QR-based solver to ε‖A‖.
+    #[test]
+    fn closed_form_eigenvalues_match_nalgebra(v in proptest::collection::vec(-3.0f64..3.0, 9), scale in -6i32..6) {
+        let a = SMatrix::<f64, 3, 3>::from_fn(|i, j| v[i * 3 + j]) * 10f64.powi(scale);
+        let sym = a + a.transpose();
+        let w = symmetric_eigenvalues(&sym);
+        let mut r: Vec<f64> = sym.symmetric_eigen().eigenvalues.iter().copied().collect();
+        r.sort_by(f64::total_cmp);
+        let tol = 1e-13 * sym.norm();
+        for k in 0..3 {
+            prop_assert!((w[k] - r[k]).abs() <= tol, "{} vs {}", w, r[k]);
+        }
+        let b = sym.fixed_view::<2, 2>(0, 0).into_owned();
+        let w2 = symmetric_eigenvalues(&b);
+        let mut r2: Vec<f64> = b.symmetric_eigen().eigenvalues.iter().copied().collect();
+        r2.sort_by(f64::total_cmp);
+        prop_assert!((w2[0] - r2[0]).abs() <= tol && (w2[1] - r2[1]).abs() <= tol);
     }
 }

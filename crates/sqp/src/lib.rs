@@ -21,7 +21,10 @@
 //! constraints are scaled by their gradient norms at the start point.
 //!
 //! Convergence is the KKT test: stationarity, feasibility and
-//! complementarity within [`SqpSettings`] tolerances.
+//! complementarity within [`SqpSettings`] tolerances; a feasible iterate whose
+//! QP step predicts a relative objective change below
+//! [`SqpSettings::tol_objective`] (SLSQP's test, in relative form) is also
+//! converged, provided stationarity is within 10 × its tolerance.
 //!
 //! # Example: Hock–Schittkowski problem 71
 //!

@@ -32,6 +32,17 @@ pub struct SqpSettings {
     /// Complementarity tolerance: `max_i |λ_i c_i|` over inequalities and
     /// finite bounds (scaled problem). Default `1e-6`.
     pub tol_complementarity: f64,
+    /// Objective (predicted-change) tolerance of the second convergence test,
+    /// the relative form of SLSQP's/NLPQL's: a feasible iterate (within
+    /// `tol_feasibility`, complementarity within `tol_complementarity`) is also
+    /// converged when the QP step `d` just computed predicts a first-order change
+    /// of the l1 merit model `|∇fᵀd| + Σ|λ_i c_i| ≤ tol · max(1, |f|)` (scaled
+    /// problem) and the stationarity residual is within
+    /// `10 · tol_stationarity`. Near a solution `f − f*` is of the size of that
+    /// predicted change, so this stops one major iteration (one objective
+    /// evaluation) earlier than the plain KKT test when `f` is already accurate
+    /// to about `tol` relative. `0` disables the test. Default `1e-9`.
+    pub tol_objective: f64,
     /// Infeasibility tolerance: the problem is declared infeasible when the
     /// linearized constraints are inconsistent and the elastic QP predicts a
     /// reduction of the l1 violation `θ` below `tol · max(1, θ)`. Default `1e-9`.
@@ -48,8 +59,9 @@ pub struct SqpSettings {
     /// In `[0, 1)`. Default `0.2`.
     pub bfgs_damping: f64,
     /// If the first line search backtracked (`α < 1`), rescale the identity
-    /// initial Hessian to `(yᵀy / sᵀy) I` before the first BFGS update
-    /// (Shanno–Phua). Default `true`.
+    /// initial Hessian to `(sᵀy / sᵀs) I` before the first BFGS update
+    /// (Oren–Luenberger sizing: the curvature measured along the first step).
+    /// Default `true`.
     pub initial_hessian_scaling: bool,
     /// Try a second-order correction when the full step is rejected (Maratos effect). Default `true`.
     pub second_order_correction: bool,
@@ -85,6 +97,7 @@ impl Default for SqpSettings {
             tol_stationarity: 1e-6,
             tol_feasibility: 1e-8,
             tol_complementarity: 1e-6,
+            tol_objective: 1e-9,
             tol_infeasibility: 1e-9,
             max_line_search: 40,
             armijo: 1e-4,
@@ -152,6 +165,12 @@ impl SqpSettings {
             self.tol_complementarity,
             pos(self.tol_complementarity),
             "finite, > 0",
+        )?;
+        check(
+            "tol_objective",
+            self.tol_objective,
+            self.tol_objective.is_finite() && self.tol_objective >= 0.0,
+            "finite, >= 0",
         )?;
         check(
             "tol_infeasibility",
@@ -253,6 +272,7 @@ impl SqpSettingsBuilder {
         tol_stationarity: f64,
         tol_feasibility: f64,
         tol_complementarity: f64,
+        tol_objective: f64,
         tol_infeasibility: f64,
         max_line_search: usize,
         armijo: f64,

@@ -43,7 +43,9 @@ pub enum SqpError {
 /// Outcome of a solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SqpStatus {
-    /// The KKT test passed (stationarity, feasibility, complementarity).
+    /// The KKT test passed (stationarity, feasibility, complementarity), or a
+    /// feasible iterate passed the predicted-objective-change test of
+    /// [`SqpSettings::tol_objective`](crate::SqpSettings::tol_objective).
     Converged,
     /// No further progress is possible (the line search fails, typically at
     /// round-off level) at a feasible point that passes the KKT test with

@@ -14,6 +14,13 @@ use crate::solution::{EvalCounts, IterationRecord, SqpError, SqpSolution, SqpSta
 /// [`SqpStatus::Acceptable`].
 const ACCEPTABLE_FACTOR: f64 = 100.0;
 
+/// The predicted-objective-change test ([`SqpSettings::tol_objective`]) also
+/// requires stationarity within this factor of `tol_stationarity`: the
+/// predicted change `≈ dᵀBd` understates `f − f*` when `B` is too large, and
+/// with a factor of 100 HS113 stopped at an unscaled stationarity residual of
+/// 2.2e-4.
+const OBJECTIVE_TEST_STATIONARITY_FACTOR: f64 = 10.0;
+
 /// Solves `problem` from `x0` (projected onto the bounds first).
 ///
 /// Returns `Err` only for misuse (dimensions, bounds, settings, non-finite
@@ -558,8 +565,24 @@ where
             let (stat, compl) = self.kkt(&pt, &dv, &st);
             let kkt = stat.max(compl);
             let viol = self.violation(&pt);
+            // Second test (SLSQP/NLPQL form, relative): the QP step predicts a
+            // negligible change of the merit model, |∇fᵀd| + Σ|λ_i c_i|, with
+            // stationarity bounded so that a too-large B (tiny d) cannot fake it.
+            let predicted = dot(&dv.g, &st.d).abs()
+                + st.lam_e
+                    .iter()
+                    .zip(&pt.ce)
+                    .map(|(l, c)| (l * c).abs())
+                    .sum::<f64>()
+                + st.lam_i
+                    .iter()
+                    .zip(&pt.ci)
+                    .map(|(l, c)| (l * c).abs())
+                    .sum::<f64>();
+            let objective_converged = predicted <= s.tol_objective * pt.f.abs().max(1.0)
+                && stat <= OBJECTIVE_TEST_STATIONARITY_FACTOR * s.tol_stationarity;
             if !elastic
-                && stat <= s.tol_stationarity
+                && (stat <= s.tol_stationarity || objective_converged)
                 && compl <= s.tol_complementarity
                 && viol <= s.tol_feasibility
             {
@@ -762,7 +785,10 @@ where
         }
         let sy = dot(sv, yv);
         if *first && self.settings.initial_hessian_scaling && sy > 0.0 && backtracked {
-            let scale = dot(yv, yv) / sy;
+            // Oren–Luenberger sizing sᵀy/sᵀs, the curvature along the step; it
+            // is ≤ the Shanno–Phua yᵀy/sᵀy (Cauchy–Schwarz), and BFGS corrects
+            // too-small eigenvalues much faster than too-large ones.
+            let scale = sy / ss;
             if scale.is_finite() && scale > 0.0 {
                 hess.iter_mut().for_each(|v| *v = 0.0);
                 for i in 0..n {
