@@ -1,8 +1,10 @@
 //! `artisan-design`: dynamic design optimization of robot manipulators.
 //!
 //! Exit codes: 0 success, 1 an optimization that did not converge (its report is still
-//! written), 2 bad input (a file, an option or a value), 3 an internal error.
+//! written), 2 bad input (a file, an option or a value), 3 an internal error, 130 interrupted
+//! by Ctrl-C (the partial result is reported).
 
+mod analyze;
 mod inspect;
 mod metrics;
 mod robot;
@@ -17,7 +19,8 @@ Examples:
   artisan-design metrics robots/puma560/puma560.urdf --tip link6 --q 0,0,0,0,0,0
   artisan-design metrics robots/artisan4/artisan4.urdf --tip wrist --configs configs.json
 
-Exit codes: 0 success, 1 optimization not converged (report written), 2 bad input, 3 internal error.";
+Exit codes: 0 success, 1 optimization not converged (report written), 2 bad input, 3 internal error,
+130 interrupted (partial results reported).";
 
 /// Dynamic design optimization of robot manipulators (operational-space formulation).
 #[derive(Parser, Debug)]
@@ -39,16 +42,23 @@ enum Command {
         after_help = "Examples:\n  artisan-design metrics robots/puma560/puma560.urdf --tip link6 --q 0.3,-0.7,0.9,0.2,-0.4,0.6 --task pose\n  artisan-design metrics robots/planar2r/planar2r.urdf --tip tip --configs configs.json\n\nconfigs.json: [{\"q\": [0.1, 0.2], \"qd\": [1.0, 0.0]}, {\"q\": [0.5, -0.3]}]"
     )]
     Metrics(metrics::MetricsArgs),
+    /// Statistics of every metric over the joint workspace (weighted means, spread, extremes).
+    #[command(
+        after_help = "Examples:\n  artisan-design analyze robots/artisan4/artisan4.urdf --tip wrist --samples 65536 --json artisan4.json\n  artisan-design analyze robots/puma560/puma560.urdf --tip link3 --point -0.0203,-0.4331,0 --method gauss\n\nCtrl-C stops the run; what was computed is reported as partial (exit code 130)."
+    )]
+    Analyze(analyze::AnalyzeArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Inspect(a) => inspect::run(a),
-        Command::Metrics(a) => metrics::run(a),
+        Command::Inspect(a) => inspect::run(a).map(|()| true),
+        Command::Metrics(a) => metrics::run(a).map(|()| true),
+        Command::Analyze(a) => analyze::run(a),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(130),
         Err(e) => {
             eprintln!("error: {e:#}");
             if e.downcast_ref::<robot::InputError>().is_some() {

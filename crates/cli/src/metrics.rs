@@ -5,6 +5,7 @@ use anyhow::Result;
 use artisan_dynamics::{
     coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, jdot_qd, Data, Model,
 };
+use artisan_opspace::{evaluate, CostWeights, GravityBound, Metrics, Norm, Request, Settings};
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 use serde_json::{json, Map, Value};
@@ -37,9 +38,14 @@ pub struct MetricsArgs {
     /// Operational point in the tip link's frame, metres.
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_list, default_value = "0,0,0")]
     pub point: Numbers,
-    /// Task: the point's position (m = 3) or the tip's pose (m = 6).
-    #[arg(long, value_enum, default_value = "position")]
-    pub task: Task,
+    /// Task: the point's position (m = 3) or the tip's pose (m = 6). Giving it implies --all.
+    #[arg(long, value_enum)]
+    pub task: Option<Task>,
+    /// Also print the operational-space metrics (Λ, J̄, E, N0, Nv, E0, Ev, a_min, costs...).
+    #[arg(long)]
+    pub all: bool,
+    #[command(flatten)]
+    pub metric: MetricOptions,
     /// Joint configuration (rad or m), in the chain's joint order.
     #[arg(long, value_name = "Q1,Q2,...", value_parser = parse_list, conflicts_with = "configs")]
     pub q: Option<Numbers>,
@@ -54,8 +60,234 @@ pub struct MetricsArgs {
     pub json: bool,
 }
 
+/// Options of the operational-space metrics, shared with `analyze`.
+#[derive(Args, Debug, Clone)]
+pub struct MetricOptions {
+    /// α1 (kg), α2, α3 (s²/m) of C1 = ‖Λ‖ + α1 κ(Λ), C2 = 1/‖E0‖ + α2 κ(E0), C3 = 1/‖Ev‖ + α3 κ(Ev).
+    /// Default: 1, 1, 1 for `metrics`; for `analyze`, the values that balance each term's two
+    /// halves over the workspace (SPEC §4), printed.
+    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_list)]
+    pub alpha: Option<Numbers>,
+    /// Weights w1, w2, w3 of C = w1 C1 + w2 C2 + w3 C3 (0 switches a term off). Default: 1, 1, 1
+    /// for `metrics`; for `analyze`, 1 / mean Cᵢ so that every term is 1 (printed).
+    #[arg(long, value_name = "W1,W2,W3", value_parser = parse_list)]
+    pub weights: Option<Numbers>,
+    /// Characteristic length L (m) weighting angular accelerations for --task pose.
+    #[arg(long, value_name = "L", default_value_t = 1.0)]
+    pub length: f64,
+    /// Matrix norm and condition number.
+    #[arg(long, value_enum, default_value = "spectral")]
+    pub norm: NormArg,
+    /// Gravity torque in N0 and Nv: the paper's projected ḡ = JᵀJ̄ᵀg, or the full g.
+    #[arg(long, value_enum, default_value = "projected")]
+    pub gravity_bound: GravityArg,
+    /// Fraction of the maximum joint speeds at which Nv and a_min_v are evaluated.
+    #[arg(long, value_name = "F", default_value_t = 1.0)]
+    pub speed_fraction: f64,
+    /// Flag a configuration as singular below this σ_min(WJ)/σ_max(WJ).
+    #[arg(long, value_name = "R", default_value_t = 1e-4)]
+    pub singular_ratio: f64,
+}
+
+/// `--norm`.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum NormArg {
+    /// Largest singular value.
+    Spectral,
+    /// Frobenius norm.
+    Frobenius,
+}
+
+/// `--gravity-bound`.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum GravityArg {
+    /// ḡ = Jᵀ J̄ᵀ g (the paper's definition).
+    Projected,
+    /// The physical g(q).
+    Full,
+}
+
+impl MetricOptions {
+    /// Validated metric settings and cost weights for the operational point `point`.
+    pub fn settings(&self, point: [f64; 3]) -> Result<(Settings, CostWeights)> {
+        let three = |v: &Option<Numbers>, what: &str| -> Result<[f64; 3]> {
+            match v.as_ref().map(|n| n.0.as_slice()) {
+                None => Ok([1.0; 3]),
+                Some(&[a, b, c]) => Ok([a, b, c]),
+                Some(other) => bad_input(format!("--{what} takes 3 numbers, got {}", other.len())),
+            }
+        };
+        let settings = Settings::default()
+            .with_point(point)
+            .with_length(self.length)
+            .with_norm(match self.norm {
+                NormArg::Spectral => Norm::Spectral,
+                NormArg::Frobenius => Norm::Frobenius,
+            })
+            .with_gravity_bound(match self.gravity_bound {
+                GravityArg::Projected => GravityBound::Projected,
+                GravityArg::Full => GravityBound::Full,
+            })
+            .with_speed_fraction(self.speed_fraction)
+            .with_singular_ratio(self.singular_ratio);
+        if let Err(e) = settings.validate() {
+            return bad_input(e.to_string());
+        }
+        let weights = CostWeights {
+            alpha: three(&self.alpha, "alpha")?,
+            w: three(&self.weights, "weights")?,
+        };
+        if weights.alpha.iter().chain(&weights.w).any(|x| *x < 0.0) {
+            return bad_input("--alpha and --weights must be >= 0");
+        }
+        Ok((settings, weights))
+    }
+}
+
 fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+/// A finite number, or null (a non-finite value is always explained by `"singular"`).
+fn num(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+/// The SPEC's m×n matrix whose n×m transpose is stored.
+fn rows_of_transpose<const M: usize>(
+    t: &nalgebra::OMatrix<f64, nalgebra::Dyn, nalgebra::Const<M>>,
+) -> Vec<Vec<f64>> {
+    (0..M)
+        .map(|a| (0..t.nrows()).map(|i| t[(i, a)]).collect())
+        .collect()
+}
+
+fn n_by_m<const M: usize>(
+    t: &nalgebra::OMatrix<f64, nalgebra::Dyn, nalgebra::Const<M>>,
+) -> Vec<Vec<f64>> {
+    (0..t.nrows())
+        .map(|i| (0..M).map(|a| t[(i, a)]).collect())
+        .collect()
+}
+
+fn square<const M: usize>(m: &nalgebra::SMatrix<f64, M, M>) -> Vec<Vec<f64>> {
+    (0..M)
+        .map(|r| (0..M).map(|c| m[(r, c)]).collect())
+        .collect()
+}
+
+/// Why a configuration is flagged, in words, or `None`.
+pub fn flag_reason<const M: usize>(m: &Metrics<f64, M>, settings: &Settings) -> Option<String> {
+    let f = &m.flags;
+    let mut reasons = Vec::new();
+    if f.task_exceeds_joints {
+        reasons.push(format!(
+            "the task has {M} dimensions but the chain only {} joints",
+            m.jt.nrows()
+        ));
+    }
+    if f.kinematic_singularity {
+        reasons.push(format!(
+            "kinematic singularity: sigma_min(WJ)/sigma_max(WJ) = {:.3e} < {:.1e} (sigma_min = {:.3e})",
+            m.conditioning, settings.singular_ratio, m.sigma_j[0]
+        ));
+    }
+    if f.mass_matrix_singular {
+        reasons.push("the mass matrix A(q) is not positive definite".into());
+    }
+    if f.cannot_hold {
+        reasons.push(format!(
+            "cannot hold itself against gravity: a_min = {:.4} m/s^2",
+            m.a_min
+        ));
+    }
+    if f.cannot_hold_at_speed {
+        reasons.push(format!(
+            "no acceleration available at maximum speed: a_min_v = {:.4} m/s^2",
+            m.a_min_v
+        ));
+    }
+    if f.torque_saturated {
+        reasons.push("gravity uses up a joint's whole torque (some N0_i = 0)".into());
+    }
+    if f.torque_saturated_at_speed {
+        reasons.push("a joint has no torque left at maximum speed (some Nv_i = 0)".into());
+    }
+    (!reasons.is_empty()).then(|| reasons.join("; "))
+}
+
+/// The operational-space keys (issue 3) of one configuration.
+pub fn opspace_entry<const M: usize>(
+    model: &Model,
+    data: &mut Data,
+    m: &mut Metrics<f64, M>,
+    (settings, weights): (&Settings, &CostWeights),
+    (q, qd): (&[f64], &[f64]),
+    e: &mut Map<String, Value>,
+) {
+    evaluate(model, data, m, settings, weights, q, qd, Request::all());
+    let c = m.computed;
+    let mut put = |k: &str, v: Value| {
+        e.insert(k.into(), v);
+    };
+    put(
+        "singular",
+        flag_reason(m, settings).map_or(Value::Null, Value::from),
+    );
+    put("flags", json!(m.flags));
+    put("conditioning", num(m.conditioning));
+    put("kappa_J", num(m.kappa_j));
+    let when = |ok: bool, v: Value| if ok { v } else { Value::Null };
+    put("Lambda_inv", when(c.lambda, json!(square(&m.lambda_inv))));
+    put("Lambda", when(c.lambda, json!(square(&m.lambda))));
+    put(
+        "Lambda_eigenvalues",
+        when(c.lambda, json!(m.lambda_eigenvalues.as_slice())),
+    );
+    put(
+        "Lambda_eigenvectors",
+        when(c.ellipsoid, json!(square(&m.lambda_eigenvectors))),
+    );
+    put("norm_Lambda", when(c.lambda, num(m.norm_lambda)));
+    put("kappa_Lambda", when(c.lambda, num(m.kappa_lambda)));
+    put(
+        "mean_effective_inertia",
+        when(c.lambda, num(m.mean_effective_inertia)),
+    );
+    put("Jbar", when(c.jbar, json!(n_by_m(&m.jbar))));
+    put("N_T", when(c.jbar, json!(matrix_rows(&m.n_t))));
+    put("p", when(c.jbar, json!(m.p.as_slice())));
+    put("gbar", when(c.jbar, json!(m.gbar.as_slice())));
+    put("mu", when(c.mu, json!(m.mu.as_slice())));
+    put("bbar", when(c.mu, json!(m.bbar.as_slice())));
+    put("E", when(c.accel, json!(rows_of_transpose(&m.et))));
+    put("N0", when(c.accel, json!(m.n0.as_slice())));
+    put("E0", when(c.accel, json!(rows_of_transpose(&m.e0t))));
+    put("norm_E0", when(c.accel, num(m.norm_e0)));
+    put("kappa_E0", when(c.accel, num(m.kappa_e0)));
+    put("sigma_min_E0", when(c.accel, num(m.sigma_e0[0])));
+    put("Nv", when(c.velocity, json!(m.nv.as_slice())));
+    put("Ev", when(c.velocity, json!(rows_of_transpose(&m.evt))));
+    put("norm_Ev", when(c.velocity, num(m.norm_ev)));
+    put("kappa_Ev", when(c.velocity, num(m.kappa_ev)));
+    put("a_min", when(c.polytope, num(m.a_min)));
+    put("a_min_v", when(c.polytope_velocity, num(m.a_min_v)));
+    put(
+        "manipulability",
+        when(c.manipulability, num(m.manipulability)),
+    );
+    put(
+        "manipulability_torque",
+        when(c.manipulability, num(m.manipulability_torque)),
+    );
+    for (k, name) in ["C1", "C2", "C3"].iter().enumerate() {
+        put(name, when(c.cost, num(m.cost_terms[k])));
+    }
+    put("C", when(c.cost, num(m.cost)));
 }
 
 /// The issue-2 keys of one configuration.
@@ -139,10 +371,37 @@ pub fn run(args: &MetricsArgs) -> Result<()> {
         }
     }
     let mut data = Data::new(&model);
-    let m = args.task.dim();
+    let task = args.task.unwrap_or(Task::Position);
+    let all = args.all || args.task.is_some();
+    let (settings, weights) = args.metric.settings([p[0], p[1], p[2]])?;
+    let mut m3 = Metrics::<f64, 3>::new(&model);
+    let mut m6 = Metrics::<f64, 6>::new(&model);
     let entries: Vec<Value> = configs
         .iter()
-        .map(|(q, qd)| Value::Object(dynamics_entry(&model, &mut data, q, qd, &point, m)))
+        .map(|(q, qd)| {
+            let mut e = dynamics_entry(&model, &mut data, q, qd, &point, task.dim());
+            if all {
+                match task {
+                    Task::Position => opspace_entry(
+                        &model,
+                        &mut data,
+                        &mut m3,
+                        (&settings, &weights),
+                        (q, qd),
+                        &mut e,
+                    ),
+                    Task::Pose => opspace_entry(
+                        &model,
+                        &mut data,
+                        &mut m6,
+                        (&settings, &weights),
+                        (q, qd),
+                        &mut e,
+                    ),
+                }
+            }
+            Value::Object(e)
+        })
         .collect();
     let out = json!({
         "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),

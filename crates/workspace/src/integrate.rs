@@ -140,6 +140,11 @@ pub struct MetricStats {
     /// Error estimate (one standard error) of [`MetricStats::mean`], see
     /// [`Stats::error_method`].
     pub error: Option<f64>,
+    /// Samples with `w > 0` at which this metric was not finite (e.g. κ = +∞ where a torque
+    /// bound is used up). They are left out of this metric's statistics only.
+    pub n_nonfinite: u64,
+    /// Fraction of the weight `∫ w` carried by those samples (0 when there are none).
+    pub nonfinite_fraction: f64,
 }
 
 /// Result of [`integrate`].
@@ -163,12 +168,14 @@ pub struct Stats {
     pub n_zero_weight: u64,
     /// Samples with `w > 0` but [`crate::SampleInfo::valid`] `== false` (excluded).
     pub n_invalid: u64,
-    /// Valid samples with `w > 0` and a non-finite metric value (excluded).
+    /// Valid samples with `w > 0` where at least one metric was not finite; each such metric
+    /// leaves the sample out of its own statistics (see [`MetricStats::n_nonfinite`]), the
+    /// other metrics keep it.
     pub n_nonfinite: u64,
     /// Samples whose weight was not a finite number `>= 0` (NaN conditioning, task-space
     /// factor outside `[0, 1]`; excluded).
     pub n_bad_weight: u64,
-    /// `n_invalid + n_nonfinite + n_bad_weight`.
+    /// `n_invalid + n_bad_weight`: samples left out of every metric.
     pub n_excluded: u64,
     /// Dimensions integrated out, with their values.
     pub dropped: Vec<DroppedDim>,
@@ -203,6 +210,8 @@ struct MetricAcc {
     min: f64,
     max: f64,
     sketch: Sketch,
+    n_nonfinite: u64,
+    w_nonfinite: f64,
 }
 
 impl MetricAcc {
@@ -213,6 +222,8 @@ impl MetricAcc {
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
             sketch: Sketch::new(alpha),
+            n_nonfinite: 0,
+            w_nonfinite: 0.0,
         }
     }
 
@@ -233,6 +244,8 @@ impl MetricAcc {
         self.min = self.min.min(o.min);
         self.max = self.max.max(o.max);
         self.sketch.merge(&o.sketch);
+        self.n_nonfinite += o.n_nonfinite;
+        self.w_nonfinite += o.w_nonfinite;
     }
 }
 
@@ -356,16 +369,20 @@ impl<I: Integrand> Pass<'_, I> {
                 acc.n_invalid += 1;
                 continue;
             }
-            if !out.iter().all(|x| x.is_finite()) {
-                acc.n_nonfinite += 1;
-                continue;
-            }
             let a = self.volume * rho * w;
             acc.n_positive += 1;
             acc.weight.add(a);
+            let mut any_nonfinite = false;
             for (ma, &x) in acc.metrics.iter_mut().zip(out.iter()) {
-                ma.push(a, x, self.need_sq);
+                if x.is_finite() {
+                    ma.push(a, x, self.need_sq);
+                } else {
+                    ma.n_nonfinite += 1;
+                    ma.w_nonfinite += a;
+                    any_nonfinite = true;
+                }
             }
+            acc.n_nonfinite += u64::from(any_nonfinite);
         }
         if let Some(p) = self.opts.progress {
             let d = self.done.fetch_add(end - start, Ordering::Relaxed) + (end - start);
@@ -580,20 +597,26 @@ fn integrate_in_pool<I: Integrand>(
         }
     }
 
-    let n_excluded = acc.n_invalid + acc.n_nonfinite + acc.n_bad_weight;
+    let n_excluded = acc.n_invalid + acc.n_bad_weight;
     if !partial && acc.n_positive == 0 {
         return Err(Error::ZeroWeight {
             n_samples: acc.n,
             n_excluded,
         });
     }
-    let total_weight = acc.weight.value();
+    // Each replicate's point weights sum to 1, so the pooled sum counts ∫w once per replicate;
+    // scaling by the points requested over the points done also covers a partial run.
+    let total_weight = if acc.n > 0 {
+        acc.weight.value() * (n as f64 / acc.n as f64)
+    } else {
+        0.0
+    };
     let metrics = names
         .into_iter()
         .zip(&acc.metrics)
         .zip(errors)
         .map(|((name, m), error)| {
-            let empty = acc.n_positive == 0;
+            let empty = m.mom.w <= 0.0;
             let nan_if = |x: f64| if empty { f64::NAN } else { x };
             let q = |p: f64| {
                 if empty {
@@ -617,7 +640,13 @@ fn integrate_in_pool<I: Integrand>(
                     .iter()
                     .map(|&p| Quantile { p, value: q(p) })
                     .collect(),
-                error,
+                error: if empty { None } else { error },
+                n_nonfinite: m.n_nonfinite,
+                nonfinite_fraction: if m.w_nonfinite > 0.0 {
+                    m.w_nonfinite / (m.w_nonfinite + m.mom.w)
+                } else {
+                    0.0
+                },
             }
         })
         .collect();

@@ -43,6 +43,7 @@ mod error;
 mod integrand;
 mod integrate;
 mod joe_kuo;
+pub mod robot;
 mod sampler;
 mod weight;
 

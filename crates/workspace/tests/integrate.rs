@@ -586,8 +586,12 @@ fn invalid_and_nonfinite_samples_are_counted_not_averaged() {
         "{}",
         s.n_bad_weight
     );
-    assert_eq!(s.n_excluded, s.n_invalid + s.n_nonfinite + s.n_bad_weight);
+    // Non-finite values leave the sample out of that metric only (here the only one).
+    assert_eq!(s.n_excluded, s.n_invalid + s.n_bad_weight);
     assert_eq!(s.n_positive + s.n_excluded + s.n_zero_weight, s.n_samples);
+    assert_eq!(s.metrics[0].n_nonfinite, s.n_nonfinite);
+    // q1 < 0.2 of the weighted region q1 ≤ 0.9 (above it the weight is invalid).
+    assert!((s.metrics[0].nonfinite_fraction - 0.2 / 0.9).abs() < 5e-3);
     assert_eq!(s.metrics[0].mean, 1.0);
     assert_eq!(s.metrics[0].max, 1.0);
     assert_eq!(s.metrics[0].std, 0.0);
@@ -791,4 +795,50 @@ fn scratch_integrand() {
         &Options::default(),
     );
     assert!((s.metrics[0].mean - 1.0).abs() < 1e-14);
+}
+
+#[test]
+fn a_nonfinite_metric_does_not_drop_the_sample_from_the_others() {
+    let d = uniform_box(&[0.0], &[1.0]);
+    let f = FnIntegrand::new(["x", "kappa"], |q: &[f64], out: &mut [f64]| {
+        out[0] = q[0];
+        out[1] = if q[0] > 0.75 { f64::INFINITY } else { 2.0 };
+        SampleInfo::default()
+    });
+    let s = run(
+        &d,
+        &Weight::uniform(),
+        Sampler::sobol(1 << 12),
+        &f,
+        &Options::default(),
+    );
+    assert!(
+        (s.metrics[0].mean - 0.5).abs() < 1e-3,
+        "x keeps every sample"
+    );
+    assert_eq!(s.metrics[0].n_nonfinite, 0);
+    assert_eq!(s.metrics[1].mean, 2.0);
+    assert!((s.metrics[1].nonfinite_fraction - 0.25).abs() < 1e-3);
+}
+
+#[test]
+fn total_weight_is_the_integral_of_w_for_any_number_of_replicates() {
+    let d = uniform_box(&[0.0, -1.0], &[2.0, 1.0]);
+    let f = FnIntegrand::new(["one"], |_q: &[f64], out: &mut [f64]| {
+        out[0] = 1.0;
+        SampleInfo::default()
+    });
+    for k in [1, 4] {
+        let opts = Options {
+            replicates: k,
+            ..Options::default()
+        };
+        let s = run(&d, &Weight::uniform(), Sampler::sobol(1024), &f, &opts);
+        assert!(
+            (s.total_weight - 4.0).abs() < 1e-12,
+            "K = {k}: {}",
+            s.total_weight
+        );
+        assert!((s.mean_weight - 1.0).abs() < 1e-12);
+    }
 }

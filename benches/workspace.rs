@@ -1,0 +1,109 @@
+//! Workspace integrator throughput: configurations per second of the whole metric bundle,
+//! on 1 and 2 threads, and the kernel alone over the same points (integration overhead).
+
+use artisan_dynamics::*;
+use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
+use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
+use artisan_workspace::{integrate, Options, Sampler, Sobol, Weight};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use std::hint::black_box;
+
+const N: u64 = 1 << 15;
+
+fn load(urdf: &str, tip: &str) -> Model {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/");
+    let path = format!("{root}{urdf}");
+    let act = std::path::Path::new(&path)
+        .parent()
+        .unwrap()
+        .join("actuators.toml");
+    RobotDescription::from_file(&path)
+        .unwrap()
+        .build_model(&ChainOptions {
+            tip: Some(tip.into()),
+            locks: vec![],
+            actuators: Some(ActuatorTable::from_file(act).unwrap()),
+        })
+        .unwrap()
+}
+
+fn bench_arm(c: &mut Criterion, label: &str, model: &Model, settings: Settings) {
+    let w = CostWeights::default();
+    let f = RobotIntegrand::<3>::new(model, settings.clone(), w);
+    let domain = joint_domain(model, true).unwrap();
+    let mut g = c.benchmark_group(label);
+    g.throughput(Throughput::Elements(N));
+    g.sample_size(10);
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let opts = Options {
+            pool: Some(&pool),
+            ..Options::default()
+        };
+        g.bench_function(format!("integrate_{threads}_threads"), |b| {
+            b.iter(|| {
+                integrate(&domain, &Weight::default(), &Sampler::sobol(N), &f, &opts)
+                    .unwrap()
+                    .total_weight
+            })
+        });
+    }
+    // The kernel alone over the same (unscrambled) Sobol points of the same box, one thread.
+    let free = domain.free_dims();
+    let sobol = Sobol::unscrambled(free.len()).unwrap();
+    let mut u = vec![0.0; free.len()];
+    let mut q = domain.lower().to_vec();
+    for d in domain.dropped() {
+        q[d.index] = d.value;
+    }
+    let points: Vec<Vec<f64>> = (0..N as u32)
+        .map(|i| {
+            sobol.point(i, &mut u);
+            for (j, &d) in free.iter().enumerate() {
+                q[d] = domain.lower()[d] + (domain.upper()[d] - domain.lower()[d]) * u[j];
+            }
+            q.clone()
+        })
+        .collect();
+    let mut data = Data::new(model);
+    let mut m = Metrics::<f64, 3>::new(model);
+    let qd = vec![0.0; model.nq()];
+    g.bench_function("kernel_only_1_thread", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for q in &points {
+                evaluate(
+                    model,
+                    &mut data,
+                    &mut m,
+                    &settings,
+                    &w,
+                    q,
+                    &qd,
+                    robot_request(),
+                );
+                acc += m.cost;
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+}
+
+fn throughput(c: &mut Criterion) {
+    let art = load("artisan4/artisan4.urdf", "wrist");
+    bench_arm(c, "artisan4_m3", &art, Settings::default());
+    let puma = load("puma560/puma560.urdf", "link3");
+    bench_arm(
+        c,
+        "puma560_wrist_locked_m3",
+        &puma,
+        Settings::default().with_point([-0.0203, -0.4331, 0.0]),
+    );
+}
+
+criterion_group!(benches, throughput);
+criterion_main!(benches);

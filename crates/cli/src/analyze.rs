@@ -1,0 +1,341 @@
+//! `artisan-design analyze`: statistics of every metric over the joint workspace.
+
+use crate::metrics::{MetricOptions, Task};
+use crate::robot::{bad_input, input_error, parse_list, Numbers, RobotArgs};
+use anyhow::Result;
+use artisan_dynamics::Model;
+use artisan_opspace::{CostWeights, Settings};
+use artisan_workspace::robot::{
+    calibrated_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
+    ROBOT_METRICS,
+};
+use artisan_workspace::{integrate, Domain, Options, Sampler, Stats, Weight};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Sampling method.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Owen-scrambled Sobol points (seeded).
+    Sobol,
+    /// Tensor Gauss-Legendre (order = round(samples^(1/d))).
+    Gauss,
+    /// Plain Monte Carlo (seeded).
+    Mc,
+}
+
+/// Arguments of `analyze`.
+#[derive(Args, Debug)]
+pub struct AnalyzeArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Operational point in the tip link's frame, metres.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_list, default_value = "0,0,0")]
+    pub point: Numbers,
+    /// Task: the point's position (m = 3) or the tip's pose (m = 6).
+    #[arg(long, value_enum, default_value = "position")]
+    pub task: Task,
+    #[command(flatten)]
+    pub metric: MetricOptions,
+    /// Number of sample points per replicate (Gauss: about this many in total).
+    #[arg(long, default_value_t = 16384)]
+    pub samples: u64,
+    /// Sampling method.
+    #[arg(long, value_enum, default_value = "sobol")]
+    pub method: Method,
+    /// Seed of the scrambling (Sobol) or the random stream (Monte Carlo).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Independent replicates for the error estimate of the means (Sobol, Monte Carlo).
+    #[arg(long, default_value_t = 4)]
+    pub replicates: usize,
+    /// Worker threads (default: all cores). The result is the same bit for bit.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Integrate over every joint, even a first joint whose axis is vertical.
+    #[arg(long)]
+    pub keep_vertical: bool,
+    /// Weight w(q) = 1 instead of the SPEC's joint-limit and singularity relaxation.
+    #[arg(long)]
+    pub uniform_weight: bool,
+    /// Keep the operational point at least this far (m) from the first joint's origin
+    /// (task-space factor of the weight, blended over 5 cm).
+    #[arg(long, value_name = "METRES")]
+    pub min_radius: Option<f64>,
+    /// Write the full result as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+}
+
+/// The metric settings, the domain and the sampler of an analysis.
+struct Plan {
+    settings: Settings,
+    domain: Domain,
+    sampler: Sampler,
+    weight: Weight,
+    region: Option<TaskRegion>,
+}
+
+fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
+    let p = &args.point.0;
+    if p.len() != 3 {
+        return bad_input(format!("--point takes 3 numbers, got {}", p.len()));
+    }
+    let (settings, _) = args.metric.settings([p[0], p[1], p[2]])?;
+    let domain = joint_domain(model, !args.keep_vertical).map_err(input_error)?;
+    let free = domain.free_dims().len();
+    if args.samples == 0 || args.replicates == 0 {
+        return bad_input("--samples and --replicates must be at least 1");
+    }
+    let sampler = match args.method {
+        Method::Sobol => Sampler::Sobol {
+            n: args.samples,
+            seed: args.seed,
+        },
+        Method::Mc => Sampler::monte_carlo(args.samples, args.seed),
+        Method::Gauss => {
+            let order = (args.samples as f64)
+                .powf(1.0 / free as f64)
+                .round()
+                .max(1.0) as usize;
+            Sampler::gauss_legendre(order)
+        }
+    };
+    let weight = if args.uniform_weight {
+        Weight::uniform()
+    } else {
+        Weight::default()
+    };
+    let region = match args.min_radius {
+        Some(r) if r.is_finite() && r >= 0.0 => {
+            let j = &model.joints()[0];
+            let c = j.origin_translation;
+            Some(TaskRegion {
+                centre: [c.x, c.y, c.z],
+                min_radius: r,
+                blend: 0.05,
+            })
+        }
+        Some(r) => return bad_input(format!("--min-radius {r} must be a distance >= 0")),
+        None => None,
+    };
+    Ok(Plan {
+        settings,
+        domain,
+        sampler,
+        weight,
+        region,
+    })
+}
+
+fn run_integral<const M: usize>(
+    model: &Model,
+    plan: &Plan,
+    weights: CostWeights,
+    opts: &Options<'_>,
+) -> Result<Stats> {
+    let mut f = RobotIntegrand::<M>::new(model, plan.settings.clone(), weights);
+    f.region = plan.region;
+    integrate(&plan.domain, &plan.weight, &plan.sampler, &f, opts).map_err(input_error)
+}
+
+/// Runs `analyze`; returns whether the run was complete (not cancelled).
+pub fn run(args: &AnalyzeArgs) -> Result<bool> {
+    let (_, model) = args.robot.model()?;
+    let plan = plan(args, &model)?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let c = cancel.clone();
+        // A second handler cannot be installed in the same process (tests run the binary).
+        let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| input_error(format!("cannot start {:?} threads: {e}", args.threads)))?;
+    let started = Instant::now();
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
+    let shown = AtomicBool::new(false);
+    let tty = std::io::stderr().is_terminal();
+    let progress = |done: u64, total: u64| {
+        if tty && started.elapsed().as_secs_f64() > 1.0 && !shown.swap(true, Ordering::Relaxed) {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} configurations, {eta} left")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+        }
+        bar.set_length(total);
+        bar.set_position(done);
+    };
+    let opts = Options {
+        pool: Some(&pool),
+        cancel: Some(&cancel),
+        progress: Some(&progress),
+        replicates: if matches!(args.method, Method::Gauss) {
+            1
+        } else {
+            args.replicates
+        },
+        quantiles: vec![0.05, 0.95],
+        ..Options::default()
+    };
+    let given = args.metric.alpha.is_some() || args.metric.weights.is_some();
+    let (settings_weights, switched_off, calibrated) = if given {
+        (args.metric.settings([0.0; 3])?.1, vec![], false)
+    } else {
+        let stats = match args.task {
+            Task::Position => run_integral::<3>(&model, &plan, CostWeights::default(), &opts)?,
+            Task::Pose => run_integral::<6>(&model, &plan, CostWeights::default(), &opts)?,
+        };
+        let (w, off) = calibrated_weights(&stats);
+        (w, off, true)
+    };
+    let stats = if cancel.load(Ordering::Relaxed) {
+        None
+    } else {
+        Some(match args.task {
+            Task::Position => run_integral::<3>(&model, &plan, settings_weights, &opts)?,
+            Task::Pose => run_integral::<6>(&model, &plan, settings_weights, &opts)?,
+        })
+    };
+    bar.finish_and_clear();
+    let Some(stats) = stats else {
+        eprintln!("cancelled during the calibration pass: nothing to report");
+        return Ok(false);
+    };
+    let elapsed = started.elapsed().as_secs_f64();
+    print_table(
+        &model,
+        args,
+        &plan,
+        &stats,
+        &settings_weights,
+        calibrated,
+        &switched_off,
+        elapsed,
+    );
+    if let Some(path) = &args.json {
+        let out = json!({
+            "robot": model.name(),
+            "tip": model.tip_link(),
+            "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
+            "task": format!("{:?}", args.task).to_lowercase(),
+            "settings": plan.settings,
+            "cost_weights": settings_weights,
+            "cost_weights_calibrated": calibrated,
+            "cost_terms_switched_off": switched_off,
+            "weight": plan.weight,
+            "task_region": plan.region,
+            "domain": {"lower": plan.domain.lower(), "upper": plan.domain.upper()},
+            "units": ROBOT_METRICS.iter().map(|(n, u)| (n.to_string(), json!(u))).collect::<serde_json::Map<_, _>>(),
+            "stats": stats,
+        });
+        let text = serde_json::to_string_pretty(&out)?;
+        std::fs::write(path, text + "\n")
+            .map_err(|e| input_error(format!("cannot write {}: {e}", path.display())))?;
+        eprintln!("wrote {}", path.display());
+    }
+    if stats.partial {
+        eprintln!(
+            "interrupted: the statistics above are partial ({} of {} samples)",
+            stats.n_samples, stats.n_requested
+        );
+    }
+    Ok(!stats.partial)
+}
+
+fn fmt(x: f64) -> String {
+    if x.is_nan() {
+        "-".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        format!("{x:.5}")
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn print_table(
+    model: &Model,
+    args: &AnalyzeArgs,
+    plan: &Plan,
+    stats: &Stats,
+    weights: &CostWeights,
+    calibrated: bool,
+    off: &[&str],
+    elapsed: f64,
+) {
+    let names: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();
+    println!(
+        "{} to `{}`: {} joints ({}), task {:?}",
+        model.name(),
+        model.tip_link(),
+        model.nq(),
+        names.join(", "),
+        args.task
+    );
+    if !stats.dropped.is_empty() && first_joint_is_vertical(model) {
+        println!(
+            "{} turns about the vertical: no metric depends on it, so it is integrated out (held at {})",
+            names[0], stats.dropped[0].value
+        );
+    }
+    for &d in &stats.free_dims {
+        println!(
+            "  {:<12} [{:.4}, {:.4}]",
+            names[d],
+            plan.domain.lower()[d],
+            plan.domain.upper()[d]
+        );
+    }
+    println!(
+        "{:?}, {} samples ({} with w > 0, {} left out), weighted fraction of the box {:.3}, {:.2} s",
+        stats.sampler, stats.n_samples, stats.n_positive, stats.n_excluded, stats.mean_weight, elapsed
+    );
+    println!(
+        "cost weights{}: alpha = {:.4e}, {:.4e}, {:.4e}; w = {:.4e}, {:.4e}, {:.4e}",
+        if calibrated {
+            " (balanced at this design, SPEC §4)"
+        } else {
+            ""
+        },
+        weights.alpha[0],
+        weights.alpha[1],
+        weights.alpha[2],
+        weights.w[0],
+        weights.w[1],
+        weights.w[2]
+    );
+    if !off.is_empty() {
+        println!(
+            "switched off: {} (a half of the term is not finite over the workspace)",
+            off.join(", ")
+        );
+    }
+    println!(
+        "\n{:<24} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>11} {:>8}",
+        "metric", "mean", "± error", "median", "min", "max", "std", "std/mean", "unit", "inf %"
+    );
+    for (m, (_, unit)) in stats.metrics.iter().zip(ROBOT_METRICS.iter()) {
+        println!(
+            "{:<24} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>11} {:>8.2}",
+            m.name,
+            fmt(m.mean),
+            m.error.map_or("-".into(), fmt),
+            fmt(m.median),
+            fmt(m.min),
+            fmt(m.max),
+            fmt(m.std),
+            fmt(m.cv),
+            unit,
+            100.0 * m.nonfinite_fraction
+        );
+    }
+}

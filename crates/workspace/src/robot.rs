@@ -1,0 +1,236 @@
+//! The robot integrand: operational-space metrics of a chain over its joint workspace
+//! (SPEC §4-§5), and the domain it is integrated over.
+
+use crate::{smoothstep, Domain, Integrand, Result, SampleInfo};
+use artisan_dynamics::{Data, Model};
+use artisan_opspace::{evaluate, CostWeights, Metrics, Request, Settings};
+
+/// The metrics a [`RobotIntegrand`] reports per configuration, in this order, with units.
+pub const ROBOT_METRICS: [(&str, &str); 16] = [
+    ("norm_Lambda", "kg"),
+    ("kappa_Lambda", "1"),
+    ("mean_effective_inertia", "kg"),
+    ("norm_E0", "m/s²"),
+    ("kappa_E0", "1"),
+    ("sigma_min_E0", "m/s²"),
+    ("norm_Ev", "m/s²"),
+    ("kappa_Ev", "1"),
+    ("a_min", "m/s²"),
+    ("a_min_v", "m/s²"),
+    ("kappa_J", "1"),
+    ("manipulability", "m/(N·m·s²)"),
+    ("C1", "kg"),
+    ("C2", "s²/m"),
+    ("C3", "s²/m"),
+    ("C", "1"),
+];
+
+/// An optional task-space factor of the weight: keeps the operational point at least
+/// `min_radius` (m) from `centre` (world, m), blending in over `blend` metres with the
+/// smoothstep s((‖x − centre‖ − min_radius) / blend) (SPEC §4, e.g. a minimum distance from
+/// the shoulder so that an arm cannot fold into itself).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct TaskRegion {
+    /// Centre, world coordinates, m.
+    pub centre: [f64; 3],
+    /// Radius inside which the weight is 0, m.
+    pub min_radius: f64,
+    /// Width of the blend from 0 to 1, m (> 0).
+    pub blend: f64,
+}
+
+impl TaskRegion {
+    /// The factor in [0, 1] at the operational point `x` (world, m).
+    pub fn factor(&self, x: &[f64; 3]) -> f64 {
+        let d = ((x[0] - self.centre[0]).powi(2)
+            + (x[1] - self.centre[1]).powi(2)
+            + (x[2] - self.centre[2]).powi(2))
+        .sqrt();
+        smoothstep((d - self.min_radius) / self.blend)
+    }
+}
+
+/// The operational-space metrics of `model` as an [`Integrand`]: per configuration, the
+/// values of [`ROBOT_METRICS`] at zero velocity; the weight's conditioning is
+/// r(q) = σ_min(WJ)/σ_max(WJ). A kinematically singular configuration is `valid = false`
+/// (the default weight is already 0 there). M is the task dimension (3 or 6, or 2 with `rows`).
+#[derive(Debug, Clone)]
+pub struct RobotIntegrand<'a, const M: usize> {
+    /// The chain.
+    pub model: &'a Model,
+    /// Metric settings (operational point, norm, L, ...).
+    pub settings: Settings,
+    /// Cost weights α and w.
+    pub weights: CostWeights,
+    /// Jacobian rows of the task (see [`Metrics::with_rows`]).
+    pub rows: [usize; M],
+    /// Optional task-space factor of the weight.
+    pub region: Option<TaskRegion>,
+}
+
+impl<'a, const M: usize> RobotIntegrand<'a, M> {
+    /// The integrand for the task made of the first M Jacobian rows.
+    pub fn new(model: &'a Model, settings: Settings, weights: CostWeights) -> Self {
+        RobotIntegrand {
+            model,
+            settings,
+            weights,
+            rows: std::array::from_fn(|a| a),
+            region: None,
+        }
+    }
+}
+
+/// Per-worker scratch of a [`RobotIntegrand`].
+pub struct RobotScratch<const M: usize> {
+    data: Data,
+    metrics: Metrics<f64, M>,
+    qd: Vec<f64>,
+}
+
+/// Writes the [`ROBOT_METRICS`] of an evaluated buffer into `out` (+∞ stays +∞: the
+/// integrator counts it per metric).
+pub fn write_metrics<const M: usize>(m: &Metrics<f64, M>, out: &mut [f64]) {
+    let values = [
+        m.norm_lambda,
+        m.kappa_lambda,
+        m.mean_effective_inertia,
+        m.norm_e0,
+        m.kappa_e0,
+        m.sigma_e0[0],
+        m.norm_ev,
+        m.kappa_ev,
+        m.a_min,
+        m.a_min_v,
+        m.kappa_j,
+        m.manipulability,
+        m.cost_terms[0],
+        m.cost_terms[1],
+        m.cost_terms[2],
+        m.cost,
+    ];
+    out.copy_from_slice(&values);
+}
+
+/// What the bundle of [`ROBOT_METRICS`] needs (no μ, no eigenvectors).
+pub fn robot_request() -> Request {
+    Request {
+        mu: false,
+        ellipsoid: false,
+        jbar: false,
+        ..Request::all()
+    }
+}
+
+impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
+    type Scratch = RobotScratch<M>;
+
+    fn scratch(&self) -> Self::Scratch {
+        RobotScratch {
+            data: Data::new(self.model),
+            metrics: Metrics::with_rows(self.model, self.rows),
+            qd: vec![0.0; self.model.nq()],
+        }
+    }
+
+    fn metric_names(&self) -> Vec<String> {
+        ROBOT_METRICS.iter().map(|(n, _)| n.to_string()).collect()
+    }
+
+    fn eval(&self, q: &[f64], s: &mut Self::Scratch, out: &mut [f64]) -> SampleInfo {
+        evaluate(
+            self.model,
+            &mut s.data,
+            &mut s.metrics,
+            &self.settings,
+            &self.weights,
+            q,
+            &s.qd,
+            robot_request(),
+        );
+        let m = &s.metrics;
+        let extra_weight = match &self.region {
+            Some(r) => r.factor(&[
+                s.data.op_position.x,
+                s.data.op_position.y,
+                s.data.op_position.z,
+            ]),
+            None => 1.0,
+        };
+        if m.flags.is_singular() {
+            return SampleInfo {
+                conditioning: m.conditioning,
+                extra_weight,
+                valid: false,
+            };
+        }
+        write_metrics(m, out);
+        SampleInfo {
+            conditioning: m.conditioning,
+            extra_weight,
+            valid: true,
+        }
+    }
+}
+
+/// Whether the first joint is revolute about an axis parallel to gravity: every metric is
+/// then independent of it (rotating the whole arm about the vertical changes no norm,
+/// eigenvalue or acceleration bound), so it can be integrated out (SPEC §5).
+pub fn first_joint_is_vertical(model: &Model) -> bool {
+    let Some(j) = model.joints().first() else {
+        return false;
+    };
+    let g = model.gravity();
+    if j.kind != artisan_dynamics::JointKind::Revolute || g.norm() == 0.0 {
+        return false;
+    }
+    let axis = j.origin_rotation * j.axis;
+    axis.cross(g).norm() <= 1e-12 * g.norm()
+}
+
+/// The joint box of `model` from its limits (a continuous joint gets [−π, π]), with the
+/// first joint integrated out (held at 0, or its nearest limit) when it is vertical and
+/// `drop_vertical` is set.
+pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
+    let pi = std::f64::consts::PI;
+    let (mut lo, mut hi) = model.limits();
+    for (l, h) in lo.iter_mut().zip(hi.iter_mut()) {
+        if !l.is_finite() || !h.is_finite() {
+            *l = -pi;
+            *h = pi;
+        }
+    }
+    let mut d = Domain::new(lo.clone(), hi.clone())?;
+    if drop_vertical && first_joint_is_vertical(model) {
+        d = d.fix(0, 0.0f64.clamp(lo[0], hi[0]))?;
+    }
+    Ok(d)
+}
+
+/// The SPEC §4 default cost weights from a calibration integral of a [`RobotIntegrand`] run
+/// with α = w = (1, 1, 1): each αᵢ balances the two halves of Cᵢ over the workspace
+/// (α1 = mean‖Λ‖ / mean κ(Λ), α2 = mean(1/‖E0‖) / mean κ(E0), α3 likewise with Ev), and
+/// wᵢ = 1 / mean Cᵢ, so that every term is 1 at the calibration design. A term whose halves
+/// are not finite (e.g. κ(Ev) infinite on the whole workspace) gets wᵢ = 0 and is named in
+/// the returned list.
+pub fn calibrated_weights(stats: &crate::Stats) -> (CostWeights, Vec<&'static str>) {
+    let mean = |n: &str| stats.metric(n).map_or(f64::NAN, |m| m.mean);
+    let mut weights = CostWeights::default();
+    let mut off = Vec::new();
+    let halves = [
+        ("C1", mean("norm_Lambda"), mean("kappa_Lambda")),
+        ("C2", mean("C2") - mean("kappa_E0"), mean("kappa_E0")),
+        ("C3", mean("C3") - mean("kappa_Ev"), mean("kappa_Ev")),
+    ];
+    for (i, (name, first, kappa)) in halves.into_iter().enumerate() {
+        if first.is_finite() && kappa.is_finite() && first > 0.0 && kappa > 0.0 {
+            weights.alpha[i] = first / kappa;
+            weights.w[i] = 1.0 / (2.0 * first);
+        } else {
+            weights.alpha[i] = 0.0;
+            weights.w[i] = 0.0;
+            off.push(name);
+        }
+    }
+    (weights, off)
+}
