@@ -787,3 +787,158 @@ fn inspect_branched_with_a_finger_tip_counts_every_link_mass() {
     let moved: Vec<f64> = (0..3).map(|k| bodies[k..].iter().sum()).collect();
     assert_all_close("mass moved by each joint", &moved, &[5.4, 3.4, 1.6], 1e-12);
 }
+
+// ---- analyze ----
+
+const ARTISAN: &str = "robots/artisan4/artisan4.urdf";
+
+#[test]
+fn analyze_writes_json_identical_for_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let paths: Vec<String> = (1..=2)
+        .map(|t| dir.path().join(format!("a{t}.json")).display().to_string())
+        .collect();
+    let mut tables = Vec::new();
+    for (t, p) in paths.iter().enumerate() {
+        let threads = (t + 1).to_string();
+        let args = [
+            "analyze",
+            ARTISAN,
+            "--tip",
+            "wrist",
+            "--samples",
+            "2048",
+            "--threads",
+            &threads,
+            "--json",
+            p,
+        ];
+        let out = run_ok(&args);
+        // The table minus its timing.
+        tables.push(
+            out.lines()
+                .filter(|l| !l.ends_with(" s"))
+                .collect::<Vec<_>>()
+                .join("\n"),
+        );
+    }
+    let (a, b) = (
+        fs::read_to_string(&paths[0]).unwrap(),
+        fs::read_to_string(&paths[1]).unwrap(),
+    );
+    assert_eq!(a, b, "the JSON result must not depend on the thread count");
+    assert_eq!(tables[0], tables[1]);
+    let v: Value = serde_json::from_str(&a).unwrap();
+    assert_eq!(
+        v["stats"]["dropped"][0]["index"],
+        json!(0),
+        "joint1 is vertical"
+    );
+    assert!(tables[0].contains("integrated out"));
+    let names: Vec<&str> = v["stats"]["metrics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["name"].as_str().unwrap())
+        .collect();
+    for key in ["norm_Lambda", "kappa_Lambda", "a_min", "C1", "C"] {
+        assert!(names.contains(&key), "{key} missing");
+    }
+    // Calibrated weights make the mean of every active cost term 1 (SPEC §4); with the same
+    // samples the mean C1 of the final pass is exactly what the calibration balanced.
+    let c1 = v["stats"]["metrics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "C1")
+        .unwrap();
+    let w1 = v["cost_weights"]["w"][0].as_f64().unwrap();
+    assert!((w1 * c1["mean"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    assert!(v["stats"]["mean_weight"].as_f64().unwrap() <= 1.0);
+}
+
+#[test]
+fn analyze_rejects_bad_options() {
+    let mut problems = Vec::new();
+    for (args, needle) in [
+        (
+            vec!["analyze", ARTISAN, "--tip", "wrist", "--samples", "0"],
+            "samples",
+        ),
+        (
+            vec!["analyze", ARTISAN, "--tip", "wrist", "--point", "1,2"],
+            "point",
+        ),
+        (
+            vec!["analyze", ARTISAN, "--tip", "wrist", "--alpha", "1,2"],
+            "alpha",
+        ),
+        (
+            vec![
+                "analyze",
+                ARTISAN,
+                "--tip",
+                "wrist",
+                "--speed-fraction",
+                "2",
+            ],
+            "speed fraction",
+        ),
+        (vec!["analyze", ARTISAN, "--tip", "nowhere"], "nowhere"),
+        (
+            vec!["analyze", ARTISAN, "--tip", "wrist", "--method", "magic"],
+            "magic",
+        ),
+    ] {
+        for p in bad_input_problems(&args, &[needle]) {
+            problems.push(format!("{args:?}: {p}"));
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn analyze_stops_cleanly_on_ctrl_c_with_a_partial_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let json_path = dir.path().join("partial.json");
+    let child = Command::new(env!("CARGO_BIN_EXE_artisan-design"))
+        .args([
+            "analyze",
+            "robots/puma560/puma560.urdf",
+            "--tip",
+            "link6",
+            "--task",
+            "pose",
+        ])
+        .args([
+            "--samples",
+            "4000000",
+            "--replicates",
+            "1",
+            "--threads",
+            "1",
+            "--alpha",
+            "1,1,1",
+        ])
+        .arg("--json")
+        .arg(&json_path)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "stderr: {err}");
+    assert!(err.contains("partial"), "{err}");
+    let v: Value = serde_json::from_str(&fs::read_to_string(&json_path).unwrap()).unwrap();
+    assert_eq!(v["stats"]["partial"], json!(true));
+    let done = v["stats"]["n_samples"].as_u64().unwrap();
+    assert!(done > 0 && done < 4_000_000, "{done}");
+}

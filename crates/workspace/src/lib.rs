@@ -45,6 +45,7 @@ mod integrate;
 mod joe_kuo;
 pub mod robot;
 mod sampler;
+pub mod taskmap;
 mod weight;
 
 pub use domain::{Domain, DroppedDim};
