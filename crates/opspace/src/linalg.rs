@@ -86,13 +86,14 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
     if M == 2 {
         let (p, q, r) = (a[(0, 0)], a[(1, 1)], a[(1, 0)]);
         let mean = (p + q) * lit(0.5);
-        let d = ((p - q) * lit(0.5)).hypot(r);
+        let h = (p - q) * lit(0.5);
+        let d = (h * h + r * r).sqrt();
         w[0] = mean - d;
         w[1] = mean + d;
         return w;
     }
     if M != 3 {
-        return symmetric_eigen(a, None);
+        return tridiagonal_ql_eigenvalues(a);
     }
     let (a00, a11, a22) = (a[(0, 0)], a[(1, 1)], a[(2, 2)]);
     let (a10, a20, a21) = (a[(1, 0)], a[(2, 0)], a[(2, 1)]);
@@ -125,6 +126,174 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
     w[1] = q * lit(3.0) - l_min - l_max;
     w[2] = l_max;
     w
+}
+
+/// Eigenvalues (ascending) of a symmetric m×m matrix by Householder reduction to tridiagonal
+/// form and the implicit QL algorithm with Wilkinson shifts: about 10 m³/3 operations, against
+/// the ~6 sweeps of m²/2 rotations of Jacobi.
+fn tridiagonal_ql_eigenvalues<T: Scalar, const M: usize>(m: &SMatrix<T, M, M>) -> SVector<T, M> {
+    let mut a = *m;
+    let two: T = lit(2.0);
+    // Householder: zero column k below the subdiagonal, A ← H A H on the trailing block.
+    for k in 0..M.saturating_sub(2) {
+        let mut norm2 = T::zero();
+        for i in k + 1..M {
+            norm2 += a[(i, k)] * a[(i, k)];
+        }
+        if norm2 == T::zero() {
+            continue;
+        }
+        let x0 = a[(k + 1, k)];
+        let alpha = if x0 >= T::zero() {
+            -norm2.sqrt()
+        } else {
+            norm2.sqrt()
+        };
+        let mut v = SVector::<T, M>::zeros();
+        for i in k + 1..M {
+            v[i] = a[(i, k)];
+        }
+        v[k + 1] -= alpha;
+        let vn2 = v.norm_squared();
+        if vn2 == T::zero() {
+            continue;
+        }
+        // p = A v / (vᵀv/2), w = p − (vᵀp / vᵀv) v; A ← A − v wᵀ − w vᵀ.
+        let beta = two / vn2;
+        let p = SVector::<T, M>::from_fn(|i, _| {
+            let mut s = T::zero();
+            for j in k + 1..M {
+                s += a[(i, j)] * v[j];
+            }
+            s * beta
+        });
+        let kf = v.dot(&p) * beta / two;
+        let w = p - v * kf;
+        for i in k..M {
+            for j in k..M {
+                a[(i, j)] -= v[i] * w[j] + w[i] * v[j];
+            }
+        }
+    }
+    let mut d = SVector::<T, M>::from_fn(|i, _| a[(i, i)]);
+    let mut e = SVector::<T, M>::from_fn(|i, _| if i + 1 < M { a[(i + 1, i)] } else { T::zero() });
+    let eps: T = lit(f64::EPSILON);
+    for l in 0..M {
+        for _iter in 0..64 {
+            let mut mm = l;
+            while mm + 1 < M {
+                let dd = d[mm].abs() + d[mm + 1].abs();
+                if e[mm].abs() <= eps * dd {
+                    break;
+                }
+                mm += 1;
+            }
+            if mm == l {
+                break;
+            }
+            let mut g = (d[l + 1] - d[l]) / (two * e[l]);
+            let mut r = (g * g + T::one()).sqrt();
+            let sr = if g >= T::zero() { r } else { -r };
+            g = d[mm] - d[l] + e[l] / (g + sr);
+            let (mut s, mut c, mut p) = (T::one(), T::one(), T::zero());
+            let mut deflated = false;
+            for i in (l..mm).rev() {
+                let f = s * e[i];
+                let b = c * e[i];
+                r = (f * f + g * g).sqrt();
+                e[i + 1] = r;
+                if r == T::zero() {
+                    d[i + 1] -= p;
+                    e[mm] = T::zero();
+                    deflated = true;
+                    break;
+                }
+                s = f / r;
+                c = g / r;
+                g = d[i + 1] - p;
+                r = (d[i] - g) * s + two * c * b;
+                p = s * r;
+                d[i + 1] = g + p;
+                g = c * r - b;
+            }
+            if deflated {
+                continue;
+            }
+            d[l] -= p;
+            e[l] = g;
+            e[mm] = T::zero();
+        }
+    }
+    // Ascending order.
+    for i in 1..M {
+        let mut j = i;
+        while j > 0 && d[j - 1] > d[j] {
+            d.swap_rows(j - 1, j);
+            j -= 1;
+        }
+    }
+    d
+}
+
+/// A unit vector orthogonal to the `k` = m − 1 vectors `rows` (the normal of the hyperplane
+/// they span), by Gaussian elimination with complete pivoting; zero when they are dependent
+/// (a pivot below 1e-12 of the largest entry).
+pub fn null_vector<T: Scalar, const M: usize>(rows: &[SVector<T, M>]) -> SVector<T, M> {
+    let k = rows.len();
+    let mut u = [[T::zero(); 6]; 6];
+    for (r, row) in rows.iter().enumerate() {
+        for c in 0..M {
+            u[r][c] = row[c];
+        }
+    }
+    let mut perm: [usize; 6] = std::array::from_fn(|i| i);
+    let mut scale = T::zero();
+    for row in u.iter().take(k) {
+        for x in row.iter().take(M) {
+            if x.abs() > scale {
+                scale = x.abs();
+            }
+        }
+    }
+    let tol = scale * lit::<T>(1e-12);
+    for r in 0..k {
+        // Complete pivoting: the largest entry of the remaining block.
+        let (mut pr, mut pc, mut best) = (r, r, T::zero());
+        for (i, row) in u.iter().enumerate().take(k).skip(r) {
+            for (j, &pj) in perm.iter().enumerate().take(M).skip(r) {
+                if row[pj].abs() > best {
+                    best = row[pj].abs();
+                    pr = i;
+                    pc = j;
+                }
+            }
+        }
+        if best <= tol || best == T::zero() {
+            return SVector::zeros();
+        }
+        u.swap(r, pr);
+        perm.swap(r, pc);
+        let pivot = u[r][perm[r]];
+        let top = u[r];
+        for row in u.iter_mut().take(k).skip(r + 1) {
+            let f = row[perm[r]] / pivot;
+            for &c in perm.iter().take(M).skip(r) {
+                row[c] -= f * top[c];
+            }
+        }
+    }
+    // The free column is perm[k]; back substitution for the pivot columns.
+    let mut x = SVector::<T, M>::zeros();
+    x[perm[k]] = T::one();
+    for r in (0..k).rev() {
+        let mut s = T::zero();
+        for &c in perm.iter().take(M).skip(r + 1) {
+            s += u[r][c] * x[c];
+        }
+        x[perm[r]] = -s / u[r][perm[r]];
+    }
+    let n = x.norm();
+    x / n
 }
 
 /// Determinant of the leading k×k block of `a` (k ≤ 6) by Gaussian elimination with partial

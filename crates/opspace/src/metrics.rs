@@ -1,6 +1,6 @@
 //! The per-configuration operational-space metrics (SPEC §2-§4) into a reusable buffer.
 
-use crate::linalg::{det, symmetric_eigen, symmetric_eigenvalues};
+use crate::linalg::{det, null_vector, symmetric_eigen, symmetric_eigenvalues};
 use crate::settings::{CostWeights, GravityBound, Norm, Request, Settings};
 use artisan_dynamics::{
     coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, lit,
@@ -131,6 +131,8 @@ pub struct Metrics<T: Scalar, const M: usize> {
     centres_v: Vec<SVector<T, M>>,
     normals: Vec<SVector<T, M>>,
     dirs: Vec<SVector<T, M>>,
+    z_single: Vec<SVector<T, M>>,
+    z_pairs: Vec<SVector<T, M>>,
     rows: [usize; M],
 }
 
@@ -200,6 +202,8 @@ impl<T: Scalar, const M: usize> Metrics<T, M> {
             centres_v: vec![SVector::zeros(); 1usize << n.saturating_sub(1)],
             normals: Vec::with_capacity(combos),
             dirs: vec![SVector::zeros(); n],
+            z_single: vec![SVector::zeros(); n],
+            z_pairs: vec![SVector::zeros(); n * n.saturating_sub(1) / 2],
             rows,
         }
     }
@@ -552,8 +556,33 @@ pub fn evaluate<T: Scalar, const M: usize>(
     }
 }
 
+/// z(q̇) = E b(q, q̇) − J̇q̇ (task rows), the velocity term of the task-space dynamics: b̄ = Jᵀ Λ z
+/// (eq. 14, since J̄ᵀ = Λ E) and E b̄ = z. Quadratic in q̇. Uses the RNEA scratch.
+fn velocity_term<T: Scalar, const M: usize>(
+    model: &Model<T>,
+    data: &mut Data<T>,
+    et: &OMatrix<T, Dyn, Const<M>>,
+    rows: &[usize; M],
+    qd: &[T],
+) -> SVector<T, M> {
+    coriolis_centrifugal(model, data, qd);
+    let h6 = point_acceleration_from_rnea(data);
+    let mut z = SVector::<T, M>::from_fn(|a, _| -h6[rows[a]]);
+    for i in 0..model.nq() {
+        let bi = data.coriolis[i];
+        for a in 0..M {
+            z[a] += et[(i, a)] * bi;
+        }
+    }
+    z
+}
+
 /// Nv and Ev (SPEC §3): β_i = max over s ∈ {±1}ⁿ, s_0 = +1, of |b̄_i(q, s∘q̇max)|, with
-/// b̄ = Jᵀ (J̄ᵀ b − Λ h). Also keeps the velocity polytope centres E(ḡ + b̄_s).
+/// b̄ = Jᵀ Λ z(s∘q̇max). Also keeps the velocity polytope centres E(ḡ + b̄_s) = Eḡ + z_s.
+///
+/// z is quadratic in q̇: with v = ρ q̇max, z(s∘v) = Σ_j z(v_j e_j) + Σ_{j<k} s_j s_k P_jk with
+/// P_jk = z(v_j e_j + v_k e_k) − z(v_j e_j) − z(v_k e_k). For n ≥ 5 that takes n(n+1)/2 RNEA
+/// passes instead of 2ⁿ⁻¹ (21 instead of 32 for n = 6); for n ≤ 4 the signs are run directly.
 fn velocity_bounds<T: Scalar, const M: usize>(
     model: &Model<T>,
     data: &mut Data<T>,
@@ -566,37 +595,63 @@ fn velocity_bounds<T: Scalar, const M: usize>(
     let rho: T = lit(settings.speed_fraction);
     out.beta.fill(T::zero());
     let count = 1usize << (n - 1);
-    for mask in 0..count {
-        for i in 0..n {
-            let s = if i > 0 && mask & (1 << (i - 1)) != 0 {
-                -T::one()
-            } else {
-                T::one()
-            };
-            out.qd_s[i] = s * rho * model.joints()[i].actuator.max_speed;
+    let v = |i: usize| rho * model.joints()[i].actuator.max_speed;
+    let polarize = count > n * (n + 1) / 2;
+    let mut diag_sum = SVector::<T, M>::zeros();
+    if polarize {
+        for j in 0..n {
+            out.qd_s.fill(T::zero());
+            out.qd_s[j] = v(j);
+            out.z_single[j] = velocity_term(model, data, &out.et, &out.rows, &out.qd_s);
+            diag_sum += out.z_single[j];
         }
-        coriolis_centrifugal(model, data, &out.qd_s);
-        let h6 = point_acceleration_from_rnea(data);
-        let h = SVector::<T, M>::from_fn(|a, _| h6[out.rows[a]]);
-        let mu = tr_mul_vec(&out.jbar, &data.coriolis) - out.lambda * h;
-        let mut centre = SVector::<T, M>::zeros();
+        let mut p = 0;
+        for j in 0..n {
+            for k in j + 1..n {
+                out.qd_s.fill(T::zero());
+                out.qd_s[j] = v(j);
+                out.qd_s[k] = v(k);
+                let zjk = velocity_term(model, data, &out.et, &out.rows, &out.qd_s);
+                out.z_pairs[p] = zjk - out.z_single[j] - out.z_single[k];
+                p += 1;
+            }
+        }
+    }
+    let e_gbar = tr_mul_vec(&out.et, &out.gbar);
+    let sign = |mask: usize, i: usize| i > 0 && mask & (1 << (i - 1)) != 0;
+    for mask in 0..count {
+        let z = if polarize {
+            let mut z = diag_sum;
+            let mut p = 0;
+            for j in 0..n {
+                for k in j + 1..n {
+                    if sign(mask, j) == sign(mask, k) {
+                        z += out.z_pairs[p];
+                    } else {
+                        z -= out.z_pairs[p];
+                    }
+                    p += 1;
+                }
+            }
+            z
+        } else {
+            for i in 0..n {
+                out.qd_s[i] = if sign(mask, i) { -v(i) } else { v(i) };
+            }
+            velocity_term(model, data, &out.et, &out.rows, &out.qd_s)
+        };
+        let t = out.lambda * z;
         for i in 0..n {
             let mut bbar_i = T::zero();
             for a in 0..M {
-                bbar_i += out.jt[(i, a)] * mu[a];
+                bbar_i += out.jt[(i, a)] * t[a];
             }
             if bbar_i.abs() > out.beta[i] {
                 out.beta[i] = bbar_i.abs();
             }
-            if keep_centres {
-                let f = out.gbar[i] + bbar_i;
-                for a in 0..M {
-                    centre[a] += out.et[(i, a)] * f;
-                }
-            }
         }
         if keep_centres {
-            out.centres_v[mask] = centre;
+            out.centres_v[mask] = e_gbar + z;
         }
     }
     for i in 0..n {
@@ -663,23 +718,12 @@ fn polytope<T: Scalar, const M: usize>(
             u[0] = d0[1];
             u[1] = -d0[0];
         }
-        for j in 0..M {
-            if M <= 3 {
-                break;
-            }
-            let mut a = [[T::zero(); 6]; 6];
+        if M > 3 {
+            let mut sel = [SVector::<T, M>::zeros(); 6];
             for (r, &i) in idx[..k].iter().enumerate() {
-                let d = dir(i);
-                let mut cc = 0;
-                for col in 0..M {
-                    if col != j {
-                        a[r][cc] = d[col];
-                        cc += 1;
-                    }
-                }
+                sel[r] = dir(i);
             }
-            let dj = det(a, k);
-            u[j] = if j % 2 == 0 { dj } else { -dj };
+            u = null_vector(&sel[..k]) * scale;
         }
         let un = u.norm();
         if un > tiny * scale && un > T::zero() {

@@ -512,3 +512,71 @@ proptest! {
         prop_assert!((w2[0] - r2[0]).abs() <= tol && (w2[1] - r2[1]).abs() <= tol);
     }
 }
+
+/// β (and so Nv) of the 6-joint PUMA, whose sign enumeration goes through the polarization of
+/// the quadratic velocity term, against a direct enumeration of all 32 sign vectors with
+/// b̄ = Jᵀ J̄ᵀ b − Jᵀ Λ h from RNEA and J̇q̇.
+#[test]
+fn polarized_velocity_bounds_match_direct_enumeration() {
+    let model = load("puma560/puma560.urdf", "link6", &[]);
+    let q = [0.3, -0.7, 0.9, 0.2, -0.4, 0.6];
+    let m = eval::<6>(&model, &q, &[0.0; 6], &Settings::default());
+    let n = 6;
+    let jt = DMatrix::from_fn(n, 6, |i, a| m.jt[(i, a)]);
+    let jbar = DMatrix::from_fn(n, 6, |i, a| m.jbar[(i, a)]);
+    let lambda = DMatrix::from_fn(6, 6, |r, c| m.lambda[(r, c)]);
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &q);
+    let mut beta = vec![0.0f64; n];
+    for mask in 0..32usize {
+        let qd: Vec<f64> = (0..n)
+            .map(|i| {
+                let s = if i > 0 && mask & (1 << (i - 1)) != 0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                s * model.joints()[i].actuator.max_speed
+            })
+            .collect();
+        coriolis_centrifugal(&model, &mut data, &qd);
+        let b = data.coriolis.clone();
+        let h = DVector::from_column_slice(
+            jdot_qd(&model, &mut data, &qd, &nalgebra::Vector3::zeros()).as_slice(),
+        );
+        let bbar = &jt * (jbar.transpose() * &b) - &jt * (&lambda * &h);
+        for i in 0..n {
+            beta[i] = beta[i].max(bbar[i].abs());
+        }
+    }
+    for i in 0..n {
+        assert!(
+            (m.beta[i] - beta[i]).abs() < 1e-9 * beta[i].max(1.0),
+            "joint {i}: {} vs {}",
+            m.beta[i],
+            beta[i]
+        );
+    }
+}
+
+proptest! {
+    /// The tridiagonal-QL eigenvalues (m = 6) match nalgebra's; the null vector of 5 vectors
+    /// in R⁶ is a unit vector orthogonal to all of them.
+    #[test]
+    fn six_by_six_eigenvalues_and_null_vectors(v in proptest::collection::vec(-3.0f64..3.0, 36)) {
+        let a = SMatrix::<f64, 6, 6>::from_fn(|i, j| v[i * 6 + j]);
+        let sym = a + a.transpose();
+        let w = symmetric_eigenvalues(&sym);
+        let mut r: Vec<f64> = sym.symmetric_eigen().eigenvalues.iter().copied().collect();
+        r.sort_by(f64::total_cmp);
+        for k in 0..6 {
+            prop_assert!((w[k] - r[k]).abs() <= 1e-12 * sym.norm(), "{} vs {:?}", w, r);
+        }
+        let rows: Vec<SVector<f64, 6>> = (0..5).map(|i| a.row(i).transpose()).collect();
+        let u = null_vector(&rows);
+        prop_assert!((u.norm() - 1.0).abs() < 1e-12);
+        for r in &rows {
+            prop_assert!(u.dot(r).abs() < 1e-11 * r.norm());
+        }
+    }
+}

@@ -842,9 +842,13 @@ impl<'a, const M: usize> Solver<'a, M> {
         start: usize,
         mut t: Vec<f64>,
         target: &[f64; M],
-        h: f64,
-        max_steps: usize,
+        o: &TaskMapOptions,
     ) -> bool {
+        let (h, dedup, max_steps) = (
+            o.self_motion_step,
+            o.dedup_tolerance,
+            o.max_self_motion_steps,
+        );
         let n = self.n();
         let mut prev = start;
         let mut q: Vec<f64> = fam[start * n..(start + 1) * n].to_vec();
@@ -871,13 +875,16 @@ impl<'a, const M: usize> Solver<'a, M> {
             let Some(err) = found else {
                 return false;
             };
-            if self.near(fam, &qn, 0.75 * h, prev) {
+            // Reaching the traced family (a closed loop, or another walk) ends the walk; the
+            // point is still kept, so that no gap is wider than one step.
+            let merged = self.near(fam, &qn, 0.75 * h, prev);
+            if merged && self.near(fam, &qn, dedup, usize::MAX) {
                 return false;
             }
             fam.extend_from_slice(&qn);
             errs.push(err);
             prev = errs.len() - 1;
-            if at_limit {
+            if at_limit || merged {
                 return false;
             }
             // Transport the direction: project the previous one onto the new null space.
@@ -932,15 +939,7 @@ impl<'a, const M: usize> Solver<'a, M> {
                     self.eval(&s0, target);
                     std::mem::swap(&mut self.jac, &mut self.jac_trial);
                     let t: Vec<f64> = b.iter().map(|x| sign * x).collect();
-                    truncated |= self.walk(
-                        &mut fam,
-                        &mut errs,
-                        start,
-                        t,
-                        target,
-                        o.self_motion_step,
-                        o.max_self_motion_steps,
-                    );
+                    truncated |= self.walk(&mut fam, &mut errs, start, t, target, o);
                 }
             }
         }
