@@ -545,16 +545,14 @@ fn polarized_velocity_bounds_match_direct_enumeration() {
             jdot_qd(&model, &mut data, &qd, &nalgebra::Vector3::zeros()).as_slice(),
         );
         let bbar = &jt * (jbar.transpose() * &b) - &jt * (&lambda * &h);
-        for i in 0..n {
-            beta[i] = beta[i].max(bbar[i].abs());
+        for (b, x) in beta.iter_mut().zip(bbar.iter()) {
+            *b = b.max(x.abs());
         }
     }
-    for i in 0..n {
+    for (i, (&ours, &direct)) in m.beta.iter().zip(&beta).enumerate() {
         assert!(
-            (m.beta[i] - beta[i]).abs() < 1e-9 * beta[i].max(1.0),
-            "joint {i}: {} vs {}",
-            m.beta[i],
-            beta[i]
+            (ours - direct).abs() < 1e-9 * direct.max(1.0),
+            "joint {i}: {ours} vs {direct}"
         );
     }
 }
