@@ -36,7 +36,7 @@ pub struct AnalyzeArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Operational point in the tip link's frame, metres.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_list, default_value = "0,0,0")]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_list, allow_hyphen_values = true, default_value = "0,0,0")]
     pub point: Numbers,
     /// Task: the point's position (m = 3) or the tip's pose (m = 6).
     #[arg(long, value_enum, default_value = "position")]
@@ -296,9 +296,10 @@ fn print_table(
         );
     }
     println!(
-        "{:?}, {} samples ({} with w > 0, {} left out), weighted fraction of the box {:.3}, {:.2} s",
-        stats.sampler, stats.n_samples, stats.n_positive, stats.n_excluded, stats.mean_weight, elapsed
+        "{:?}, {} samples ({} with w > 0, {} left out), weighted fraction of the box {:.3}",
+        stats.sampler, stats.n_samples, stats.n_positive, stats.n_excluded, stats.mean_weight
     );
+    eprintln!("computed in {elapsed:.2} s");
     println!(
         "cost weights{}: alpha = {:.4e}, {:.4e}, {:.4e}; w = {:.4e}, {:.4e}, {:.4e}",
         if calibrated {

@@ -36,7 +36,7 @@ pub struct MetricsArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Operational point in the tip link's frame, metres.
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_list, default_value = "0,0,0")]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_list, allow_hyphen_values = true, default_value = "0,0,0")]
     pub point: Numbers,
     /// Task: the point's position (m = 3) or the tip's pose (m = 6). Giving it implies --all.
     #[arg(long, value_enum)]
@@ -47,10 +47,10 @@ pub struct MetricsArgs {
     #[command(flatten)]
     pub metric: MetricOptions,
     /// Joint configuration (rad or m), in the chain's joint order.
-    #[arg(long, value_name = "Q1,Q2,...", value_parser = parse_list, conflicts_with = "configs")]
+    #[arg(long, value_name = "Q1,Q2,...", value_parser = parse_list, allow_hyphen_values = true, conflicts_with = "configs")]
     pub q: Option<Numbers>,
     /// Joint velocities (rad/s or m/s); zero by default.
-    #[arg(long, value_name = "QD1,QD2,...", value_parser = parse_list, requires = "q")]
+    #[arg(long, value_name = "QD1,QD2,...", value_parser = parse_list, allow_hyphen_values = true, requires = "q")]
     pub qd: Option<Numbers>,
     /// JSON file with a list of configurations `{"q": [...], "qd": [...]}` (qd optional).
     #[arg(long, value_name = "FILE.json")]

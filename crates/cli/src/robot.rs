@@ -21,7 +21,7 @@ pub struct RobotArgs {
     #[arg(long, value_name = "LINK")]
     pub tip: Option<String>,
     /// Hold a joint rigid at a value (rad or m); repeatable.
-    #[arg(long = "lock", value_name = "NAME=VALUE", value_parser = parse_lock)]
+    #[arg(long = "lock", value_name = "NAME=VALUE", value_parser = parse_lock, allow_hyphen_values = true)]
     pub locks: Vec<(String, f64)>,
 }
 

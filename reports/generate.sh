@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Regenerates every report in reports/ with the project's own commands (deterministic output).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+bin=target/release/artisan-design
+$bin analyze robots/artisan4/artisan4.urdf --tip wrist --samples 65536 \
+  --json reports/artisan4-analysis.json > reports/artisan4-analysis.txt
+# The PUMA 560's wrist point, its wrist links carried by link 3 (SPEC §7).
+$bin analyze robots/puma560/puma560.urdf --tip link3 --point -0.0203,-0.4331,0 --samples 65536 \
+  --json reports/puma560-analysis.json > reports/puma560-analysis.txt
+echo "reports written to reports/"
