@@ -2,21 +2,11 @@
 //! Every figure includes the forward kinematics the kernel needs (FK is benchmarked alone too).
 
 use artisan_dynamics::*;
+mod common;
+use common::load;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Cholesky, DMatrix, Vector3};
 use std::hint::black_box;
-
-fn load(urdf: &str, actuators: &str, tip: &str) -> Model {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/");
-    RobotDescription::from_file(format!("{root}{urdf}"))
-        .unwrap()
-        .build_model(&ChainOptions {
-            tip: Some(tip.into()),
-            locks: vec![],
-            actuators: Some(ActuatorTable::from_file(format!("{root}{actuators}")).unwrap()),
-        })
-        .unwrap()
-}
 
 fn bench_arm(c: &mut Criterion, label: &str, model: &Model, q: &[f64]) {
     let mut data = Data::new(model);
@@ -69,9 +59,9 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, q: &[f64]) {
 }
 
 fn kernels(c: &mut Criterion) {
-    let puma = load("puma560/puma560.urdf", "puma560/actuators.toml", "link6");
+    let puma = load("puma560/puma560.urdf", "link6", &[]);
     bench_arm(c, "puma560", &puma, &[0.3, -0.7, 0.9, 0.2, -0.4, 0.6]);
-    let artisan = load("artisan4/artisan4.urdf", "artisan4/actuators.toml", "wrist");
+    let artisan = load("artisan4/artisan4.urdf", "wrist", &[]);
     bench_arm(c, "artisan4", &artisan, &[0.3, -0.7, 0.9, 0.5]);
 }
 

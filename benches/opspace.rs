@@ -2,20 +2,10 @@
 
 use artisan_dynamics::*;
 use artisan_opspace::*;
+mod common;
+use common::load;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-
-fn load(urdf: &str, actuators: &str, tip: &str, locks: &[&str]) -> Model {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/");
-    RobotDescription::from_file(format!("{root}{urdf}"))
-        .unwrap()
-        .build_model(&ChainOptions {
-            tip: Some(tip.into()),
-            locks: locks.iter().map(|n| (n.to_string(), 0.0)).collect(),
-            actuators: Some(ActuatorTable::from_file(format!("{root}{actuators}")).unwrap()),
-        })
-        .unwrap()
-}
 
 fn bench<const M: usize>(c: &mut Criterion, label: &str, model: &Model, q: &[f64]) {
     let mut data = Data::new(model);
@@ -41,26 +31,15 @@ fn bench<const M: usize>(c: &mut Criterion, label: &str, model: &Model, q: &[f64
 }
 
 fn kernels(c: &mut Criterion) {
-    let art = load(
-        "artisan4/artisan4.urdf",
-        "artisan4/actuators.toml",
-        "wrist",
-        &[],
-    );
+    let art = load("artisan4/artisan4.urdf", "wrist", &[]);
     bench::<3>(c, "artisan4_m3", &art, &[0.3, -0.7, 0.9, 0.5]);
     let puma3 = load(
         "puma560/puma560.urdf",
-        "puma560/actuators.toml",
         "link6",
         &["joint4", "joint5", "joint6"],
     );
     bench::<3>(c, "puma560_wrist_locked_m3", &puma3, &[0.3, -0.7, 0.9]);
-    let puma = load(
-        "puma560/puma560.urdf",
-        "puma560/actuators.toml",
-        "link6",
-        &[],
-    );
+    let puma = load("puma560/puma560.urdf", "link6", &[]);
     bench::<6>(c, "puma560_m6", &puma, &[0.3, -0.7, 0.9, 0.2, -0.4, 0.6]);
 }
 

@@ -5,27 +5,12 @@ use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_workspace::{integrate, Options, Sampler, Sobol, Weight};
+mod common;
+use common::load;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 
 const N: u64 = 1 << 15;
-
-fn load(urdf: &str, tip: &str) -> Model {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/");
-    let path = format!("{root}{urdf}");
-    let act = std::path::Path::new(&path)
-        .parent()
-        .unwrap()
-        .join("actuators.toml");
-    RobotDescription::from_file(&path)
-        .unwrap()
-        .build_model(&ChainOptions {
-            tip: Some(tip.into()),
-            locks: vec![],
-            actuators: Some(ActuatorTable::from_file(act).unwrap()),
-        })
-        .unwrap()
-}
 
 fn bench_arm(c: &mut Criterion, label: &str, model: &Model, settings: Settings) {
     let w = CostWeights::default();
@@ -94,9 +79,9 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, settings: Settings) 
 }
 
 fn throughput(c: &mut Criterion) {
-    let art = load("artisan4/artisan4.urdf", "wrist");
+    let art = load("artisan4/artisan4.urdf", "wrist", &[]);
     bench_arm(c, "artisan4_m3", &art, Settings::default());
-    let puma = load("puma560/puma560.urdf", "link3");
+    let puma = load("puma560/puma560.urdf", "link3", &[]);
     bench_arm(
         c,
         "puma560_wrist_locked_m3",

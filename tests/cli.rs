@@ -270,8 +270,9 @@ fn no_actuators_ignores_the_file_beside_the_urdf() {
 /// Keys every configuration of `metrics` has (later issues may add more).
 const CONFIG_KEYS: [&str; 8] = ["q", "qd", "position", "J", "Jdot_qd", "A", "g", "b"];
 
-/// A(q) and g(q) of the PUMA 560 at the published reference configurations (puma560-values.md,
-/// reflected rotor inertia on the diagonal, printed to 6 decimals), and the wrist point.
+/// Published PUMA 560 values (tests/fixtures/puma560-reference.toml, shared with the dynamics
+/// crate's tests).
+#[derive(Deserialize)]
 struct PumaReference {
     q: [f64; 6],
     a: [[f64; 6]; 6],
@@ -279,55 +280,16 @@ struct PumaReference {
     wrist: [f64; 3],
 }
 
-#[rustfmt::skip]
-const PUMA_REFERENCE: [PumaReference; 3] = [
-    PumaReference {
-        q: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        a: [
-            [4.273972, -0.110741, -0.134492, 0.001640, -0.000432, 0.000040],
-            [-0.110741, 6.796689, 0.305285, 0.000000, 0.001889, 0.000000],
-            [-0.134492, 0.305285, 1.178668, 0.000000, 0.001889, 0.000000],
-            [0.001640, 0.000000, 0.000000, 0.203994, 0.000000, 0.000040],
-            [-0.000432, 0.001889, 0.001889, 0.000000, 0.181694, 0.000000],
-            [0.000040, 0.000000, 0.000000, 0.000040, 0.000000, 0.205866],
-        ],
-        g: [0.0, -36.985809, 0.248929, 0.0, 0.0, 0.0],
-        wrist: [0.4115, 0.1501, 0.4331],
-    },
-    PumaReference {
-        q: [0.3, -0.7, 0.9, 0.2, -0.4, 0.6],
-        a: [
-            [
-                3.741867, -0.558937, -0.132452, 0.001155, -0.000182, 0.000039,
-            ],
-            [-0.558937, 7.389016, 0.601370, 0.000186, 0.002356, -0.000003],
-            [-0.132452, 0.601370, 1.178510, 0.000111, 0.001778, -0.000003],
-            [0.001155, 0.000186, 0.000111, 0.204024, 0.000000, 0.000037],
-            [-0.000182, 0.002356, 0.001778, 0.000000, 0.181694, 0.000000],
-            [0.000039, -0.000003, -0.000003, 0.000037, 0.000000, 0.205866],
-        ],
-        g: [0.0, -30.568710, -1.430227, -0.000434, 0.005716, 0.0],
-        wrist: [0.334345, 0.260542, 0.706673],
-    },
-    PumaReference {
-        q: [-1.0, 0.5, -1.2, 1.5, 0.8, -0.3],
-        a: [
-            [3.621160, 0.251157, -0.101067, 0.001578, -0.000460, 0.000023],
-            [0.251157, 6.114460, -0.036312, -0.000164, 0.000331, 0.000029],
-            [
-                -0.101067, -0.036312, 1.177702, -0.000993, 0.000065, 0.000029,
-            ],
-            [0.001578, -0.000164, -0.000993, 0.204098, 0.000000, 0.000028],
-            [-0.000460, 0.000331, 0.000065, 0.000000, 0.181694, 0.000000],
-            [0.000023, 0.000029, 0.000029, 0.000028, 0.000000, 0.205866],
-        ],
-        g: [0.0, -26.537220, 5.648326, -0.013024, -0.014604, 0.0],
-        wrist: [0.171908, 0.010077, 0.111160],
-    },
-];
+#[derive(Deserialize)]
+struct PumaReferenceFile {
+    tolerance: f64,
+    case: Vec<PumaReference>,
+}
 
-/// Tolerance for values printed to 6 decimals.
-const REF_TOL: f64 = 1.5e-6;
+fn puma_reference() -> PumaReferenceFile {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/puma560-reference.toml");
+    toml::from_str(&fs::read_to_string(path).unwrap()).unwrap()
+}
 
 #[test]
 fn metrics_puma_at_zero_has_the_documented_shape_and_mass_matrix() {
@@ -351,11 +313,12 @@ fn metrics_puma_at_zero_has_the_documented_shape_and_mass_matrix() {
     matrix(&c["J"], 3, 6);
 
     let a = matrix(&c["A"], 6, 6);
-    let reference = &PUMA_REFERENCE[0];
+    let file = puma_reference();
+    let (reference, tol) = (&file.case[0], file.tolerance);
     let diagonal: Vec<f64> = (0..6).map(|i| a[i][i]).collect();
     let expected: Vec<f64> = (0..6).map(|i| reference.a[i][i]).collect();
-    assert_all_close("diag A(0)", &diagonal, &expected, REF_TOL);
-    assert_all_close("g(0)", &numbers(&c["g"]), &reference.g, REF_TOL);
+    assert_all_close("diag A(0)", &diagonal, &expected, tol);
+    assert_all_close("g(0)", &numbers(&c["g"]), &reference.g, tol);
 }
 
 #[test]
@@ -373,17 +336,16 @@ fn metrics_pose_task_gives_a_6x6_jacobian() {
 fn metrics_position_of_link4_at_zero_is_the_wrist_point() {
     let v = run_json(&["metrics", PUMA, "--tip", "link4", "--q", "0,0,0,0"]);
     let position = numbers(&v["configs"][0]["position"]);
-    assert_all_close("wrist", &position, &PUMA_REFERENCE[0].wrist, 1e-6);
+    assert_all_close("wrist", &position, &puma_reference().case[0].wrist, 1e-6);
 }
 
 #[test]
 fn metrics_puma_matches_every_published_reference_configuration() {
     let dir = tempfile::tempdir().unwrap();
+    let file = puma_reference();
+    let tol = file.tolerance;
     let qs = |n: usize| {
-        let list: Vec<Value> = PUMA_REFERENCE
-            .iter()
-            .map(|r| json!({ "q": r.q[..n] }))
-            .collect();
+        let list: Vec<Value> = file.case.iter().map(|r| json!({ "q": r.q[..n] })).collect();
         Value::Array(list).to_string()
     };
     let six = write_file(dir.path(), "six.json", &qs(6));
@@ -398,15 +360,15 @@ fn metrics_puma_matches_every_published_reference_configuration() {
     );
     let v: Value = serde_json::from_str(&out).unwrap();
     let wrists = run_json(&["metrics", PUMA, "--tip", "link4", "--configs", &four]);
-    for (k, r) in PUMA_REFERENCE.iter().enumerate() {
+    for (k, r) in file.case.iter().enumerate() {
         let c = &v["configs"][k];
         let a = matrix(&c["A"], 6, 6);
         for (i, (row, want)) in a.iter().zip(&r.a).enumerate() {
-            assert_all_close(&format!("A(q{k}) row {i}"), row, want, REF_TOL);
+            assert_all_close(&format!("A(q{k}) row {i}"), row, want, tol);
         }
-        assert_all_close(&format!("g(q{k})"), &numbers(&c["g"]), &r.g, REF_TOL);
+        assert_all_close(&format!("g(q{k})"), &numbers(&c["g"]), &r.g, tol);
         let wrist = numbers(&wrists["configs"][k]["position"]);
-        assert_all_close(&format!("wrist(q{k})"), &wrist, &r.wrist, REF_TOL);
+        assert_all_close(&format!("wrist(q{k})"), &wrist, &r.wrist, tol);
     }
 }
 

@@ -304,6 +304,19 @@ fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) ->
     symmetric_eigenvalues(&gram).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() })
 }
 
+/// The gravity torque of joint i that N0 and Nv subtract: ḡ_i (the paper's) or g_i.
+#[inline]
+fn gravity_torque<T: Scalar, const M: usize>(
+    out: &Metrics<T, M>,
+    settings: &Settings,
+    i: usize,
+) -> T {
+    match settings.gravity_bound {
+        GravityBound::Projected => out.gbar[i],
+        GravityBound::Full => out.g[i],
+    }
+}
+
 /// The task weighting W (SPEC §3): 1 on the linear rows, L on the angular rows (m = 6).
 #[inline]
 fn w_row<T: Scalar>(row: usize, length: T) -> T {
@@ -484,11 +497,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
     }
     if req.accel {
         for i in 0..n {
-            let gi = match settings.gravity_bound {
-                GravityBound::Projected => out.gbar[i],
-                GravityBound::Full => out.g[i],
-            };
-            let v = model.joints()[i].actuator.peak_torque - gi.abs();
+            let v = model.joints()[i].actuator.peak_torque - gravity_torque(out, settings, i).abs();
             out.n0[i] = if v > T::zero() { v } else { T::zero() };
             out.flags.torque_saturated |= out.n0[i] == T::zero();
             for a in 0..M {
@@ -656,10 +665,7 @@ fn velocity_bounds<T: Scalar, const M: usize>(
     }
     for i in 0..n {
         let a = &model.joints()[i].actuator;
-        let gi = match settings.gravity_bound {
-            GravityBound::Projected => out.gbar[i],
-            GravityBound::Full => out.g[i],
-        };
+        let gi = gravity_torque(out, settings, i);
         let v = a.torque_at_speed(rho * a.max_speed) - gi.abs() - out.beta[i];
         out.nv[i] = if v > T::zero() { v } else { T::zero() };
         out.flags.torque_saturated_at_speed |= out.nv[i] == T::zero();
