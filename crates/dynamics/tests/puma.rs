@@ -47,7 +47,7 @@ fn puma_matches_published_mass_matrix_gravity_and_wrist_point() {
             for j in 0..6 {
                 let d = (data.mass_matrix[(i, j)] - c.a[i][j]).abs();
                 assert!(
-                    d < 1.5e-6,
+                    d < tol,
                     "A[{i}][{j}] at {:?}: {} vs {}",
                     c.q,
                     data.mass_matrix[(i, j)],
@@ -56,7 +56,7 @@ fn puma_matches_published_mass_matrix_gravity_and_wrist_point() {
             }
         }
         assert!(
-            max_abs_diff(data.gravity.as_slice(), &c.g) < 1.5e-6,
+            max_abs_diff(data.gravity.as_slice(), &c.g) < tol,
             "g at {:?}: {}",
             c.q,
             data.gravity
@@ -64,7 +64,7 @@ fn puma_matches_published_mass_matrix_gravity_and_wrist_point() {
         forward_kinematics(&wrist_model, &mut wdata, &c.q[..4]);
         jacobian(&wrist_model, &mut wdata, &nalgebra::Vector3::zeros());
         assert!(
-            max_abs_diff(wdata.op_position.as_slice(), &c.wrist) < 1.5e-6,
+            max_abs_diff(wdata.op_position.as_slice(), &c.wrist) < tol,
             "wrist at {:?}",
             c.q
         );
