@@ -39,6 +39,8 @@
 //! in grid order: every point is a pure function of its position, so the map is bit-for-bit
 //! the same for any thread count.
 
+#![allow(clippy::needless_range_loop)] // dense linear algebra reads clearer with indices
+
 use crate::robot::{robot_request, write_metrics, ROBOT_METRICS};
 use crate::{Error, Result, Sobol};
 use artisan_dynamics::{forward_kinematics, jacobian, Data, JointKind, Model};
@@ -101,6 +103,21 @@ impl PlaneGrid {
             .unwrap_or([0.0, 0.0]);
         let r = 1.02 * reach_bound(model, settings);
         Self::xz(y0, (c[0] - r, c[0] + r), (c[1] - r, c[1] + r), n, n)
+    }
+
+    /// The arm's vertical plane at joint 1 = 0 (SPEC §7): [`PlaneGrid::covering_reach`] at
+    /// y0 = the world y of the operational point at q = 0 (each joint clamped into its
+    /// limits): 0 for ARTISAN and the planar 2R arm, the shoulder offset for the PUMA 560.
+    pub fn arm_plane(model: &Model, settings: &Settings, n: usize) -> Self {
+        let q: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| 0.0f64.clamp(j.lower, j.upper))
+            .collect();
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &q);
+        let (p, _) = artisan_dynamics::operational_frame(model, &data, &settings.point.into());
+        Self::covering_reach(model, settings, p.y, n)
     }
 
     /// Number of points.
@@ -522,7 +539,7 @@ fn chol_solve<const M: usize>(g: &mut [[f64; M]; M], b: &mut [f64; M]) -> bool {
         for k in 0..c {
             d -= g[c][k] * g[c][k];
         }
-        if !(d > 1e-14 * scale) {
+        if d.is_nan() || d <= 1e-14 * scale {
             return false;
         }
         let d = d.sqrt();
@@ -627,7 +644,7 @@ impl<'a, const M: usize> Solver<'a, M> {
     }
 
     /// Moves joint i into its range: wrap (periodic) or clamp.
-    fn into_box(&self, i: usize, x: f64) -> f64 {
+    fn wrap_or_clamp(&self, i: usize, x: f64) -> f64 {
         if self.periodic[i] {
             if x < self.lo[i] || x >= self.hi[i] {
                 self.lo[i] + (x - self.lo[i]).rem_euclid(2.0 * PI)
@@ -687,15 +704,21 @@ impl<'a, const M: usize> Solver<'a, M> {
     }
 
     /// Levenberg-Marquardt from `q` (moved into the box first); on convergence `q` holds the
-    /// solution, `self.jac` its Jacobian, and the position error is returned.
+    /// solution, `self.jac` its Jacobian, and the position error is returned. Gives up after
+    /// `max_iterations`, when λ exceeds 1e8 m², or after 5 accepted steps in a row that each
+    /// reduce the error by less than 5 % (stagnation at a residual minimum).
     fn ik(&mut self, q: &mut [f64], target: &[f64; M]) -> Option<f64> {
         for i in 0..q.len() {
-            q[i] = self.into_box(i, q[i]);
+            q[i] = self.wrap_or_clamp(i, q[i]);
         }
         let mut e = self.eval(q, target);
         std::mem::swap(&mut self.jac, &mut self.jac_trial);
         let mut err = norm(&e);
         let mut lambda = 1e-3;
+        // Accepted steps in a row that gained less than 5 %: a residual minimum that is not a
+        // solution (the target is out of reach from here); at that rate the tolerance is not
+        // reached within the iteration budget anyway.
+        let mut slow = 0;
         for _ in 0..self.max_iterations {
             if err < self.tol {
                 return Some(err);
@@ -705,11 +728,12 @@ impl<'a, const M: usize> Solver<'a, M> {
             }
             let mut qt = std::mem::take(&mut self.q_trial);
             for i in 0..q.len() {
-                qt[i] = self.into_box(i, q[i] + self.dq[i]);
+                qt[i] = self.wrap_or_clamp(i, q[i] + self.dq[i]);
             }
             let et = self.eval(&qt, target);
             let errt = norm(&et);
             if errt < err {
+                slow = if errt > 0.95 * err { slow + 1 } else { 0 };
                 q.copy_from_slice(&qt);
                 std::mem::swap(&mut self.jac, &mut self.jac_trial);
                 e = et;
@@ -719,7 +743,7 @@ impl<'a, const M: usize> Solver<'a, M> {
                 lambda *= 10.0;
             }
             self.q_trial = qt;
-            if lambda > 1e8 {
+            if lambda > 1e8 || slow >= 5 {
                 return None;
             }
         }
@@ -740,7 +764,7 @@ impl<'a, const M: usize> Solver<'a, M> {
                 return None;
             }
             for i in 0..q.len() {
-                q[i] = self.into_box(i, q[i] + self.dq[i]);
+                q[i] = self.wrap_or_clamp(i, q[i] + self.dq[i]);
             }
         }
         None
@@ -863,7 +887,7 @@ impl<'a, const M: usize> Solver<'a, M> {
             let mut found = None;
             for _ in 0..6 {
                 for i in 0..n {
-                    qn[i] = self.into_box(i, q[i] + s * t[i]);
+                    qn[i] = self.wrap_or_clamp(i, q[i] + s * t[i]);
                 }
                 if let Some(err) = self.correct(&mut qn, target) {
                     found = Some(err);
@@ -893,7 +917,7 @@ impl<'a, const M: usize> Solver<'a, M> {
                 return false;
             }
             let l = sq(&tn).sqrt();
-            if !(l > 1e-6) {
+            if l.is_nan() || l <= 1e-6 {
                 return false;
             }
             for (a, b) in t.iter_mut().zip(&tn) {

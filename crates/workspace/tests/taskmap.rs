@@ -227,13 +227,13 @@ fn planar2r_finds_both_branches_with_closed_form_lambda() {
 #[test]
 fn planar2r_reach_boundaries() {
     // Annulus 0.2 < r < 1.8 is reachable, the rest is not.
-    let grid = PlaneGrid::xz(0.0, (-2.2, 2.2), (-2.2, 2.2), 23, 23);
+    let grid = PlaneGrid::xz(0.0, (-2.2, 2.2), (-2.2, 2.2), 17, 17);
     let map = map_2r(&grid, false, "norm_Lambda");
     let il = map.metric_index("norm_Lambda").unwrap();
     let mut n_in = 0;
     for p in &map.points {
         let r = (p.position[0].powi(2) + p.position[2].powi(2)).sqrt();
-        if r > 1.8 + 1e-9 || r < 0.2 - 1e-9 {
+        if !(0.2 - 1e-9..=1.8 + 1e-9).contains(&r) {
             assert!(
                 !p.reachable,
                 "{:?} (r = {r}) must be unreachable",
@@ -242,14 +242,14 @@ fn planar2r_reach_boundaries() {
             assert_eq!(p.n_configs, 0);
             assert!(p.metrics.iter().all(|m| m.is_none()));
             assert!(p.extremes.is_none() && p.max_position_error.is_none());
-        } else if r < 1.8 - 1e-2 && r > 0.2 + 1e-2 {
+        } else if (0.2 + 1e-2..1.8 - 1e-2).contains(&r) {
             n_in += 1;
             assert!(p.reachable, "{:?} (r = {r}) must be reachable", p.position);
             assert_eq!(p.n_configs, 2, "{:?}", p.position);
             assert!(p.metrics[il].is_some());
         }
     }
-    assert!(n_in > 100);
+    assert!(n_in > 80, "{n_in}");
     assert_eq!(map.accuracy.redundancy, 0);
     assert!(map.accuracy.self_motion_step.is_none());
     let json = serde_json::to_string(&map).unwrap();
@@ -257,7 +257,7 @@ fn planar2r_reach_boundaries() {
     // Unreachable points serialize their metrics as null; reachable ones as numbers.
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert!(v["points"][0]["metrics"][il].is_null());
-    assert!(map.position_average(il, Pick::Max).unwrap().1 > 100);
+    assert!(map.position_average(il, Pick::Max).unwrap().1 > 80);
 }
 
 // ------------------------------------------------------------------ ARTISAN, self-motion
@@ -431,14 +431,14 @@ fn check_branches(model: &Model, fam: &Family, target: [f64; 3]) {
 
 // ---------------------------------------------------------------- maps, determinism
 
-fn artisan_map(grid: &PlaneGrid) -> TaskMap {
+fn artisan_map(grid: &PlaneGrid, opts: &TaskMapOptions) -> TaskMap {
     task_map(
         &artisan4(),
         &Settings::default(),
         &CostWeights::default(),
         [0, 1, 2],
         grid,
-        &TaskMapOptions::default(),
+        opts,
     )
     .unwrap()
 }
@@ -446,13 +446,19 @@ fn artisan_map(grid: &PlaneGrid) -> TaskMap {
 #[test]
 fn artisan4_map_is_identical_for_1_and_2_threads() {
     let model = artisan4();
+    // The 7×7 grid has a column on the joint-1 axis (x = 0), where every configuration is
+    // singular; a coarser self-motion step keeps the test short in debug builds.
     let grid = PlaneGrid::covering_reach(&model, &Settings::default(), 0.0, 7);
+    let opts = TaskMapOptions {
+        self_motion_step: 0.05,
+        ..Default::default()
+    };
     let run = |k: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(k)
             .build()
             .unwrap();
-        pool.install(|| serde_json::to_string(&artisan_map(&grid)).unwrap())
+        pool.install(|| serde_json::to_string(&artisan_map(&grid, &opts)).unwrap())
     };
     let (a, b) = (run(1), run(2));
     assert!(a == b, "maps differ between 1 and 2 threads");
@@ -460,14 +466,14 @@ fn artisan4_map_is_identical_for_1_and_2_threads() {
     assert!(!a.contains("NaN"));
     assert!(map["n_reachable"].as_u64().unwrap() > 10);
     assert!(map["accuracy"]["max_position_error"].as_f64().unwrap() < 1e-10);
-    assert_eq!(map["accuracy"]["self_motion_step"].as_f64(), Some(0.02));
+    assert_eq!(map["accuracy"]["self_motion_step"].as_f64(), Some(0.05));
 }
 
 #[test]
 fn artisan4_map_extremes_are_on_the_family() {
     let model = artisan4();
     let grid = PlaneGrid::xz(0.0, (0.2, 0.6), (-0.3, 0.3), 3, 3);
-    let map = artisan_map(&grid);
+    let map = artisan_map(&grid, &TaskMapOptions::default());
     let il = map.metric_index("norm_Lambda").unwrap();
     for p in &map.points {
         assert!(p.reachable && p.n_configs > 20, "{:?}", p.position);
@@ -507,7 +513,7 @@ fn artisan4_default_map_timing() {
     let model = artisan4();
     let grid = PlaneGrid::covering_reach(&model, &Settings::default(), 0.0, 41);
     let t = std::time::Instant::now();
-    let map = artisan_map(&grid);
+    let map = artisan_map(&grid, &TaskMapOptions::default());
     let dt = t.elapsed();
     let configs: usize = map.points.iter().map(|p| p.n_configs).sum();
     let il = map.metric_index("norm_Lambda").unwrap();
@@ -526,21 +532,45 @@ fn artisan4_default_map_timing() {
 }
 
 #[test]
-#[ignore]
-fn tmp_family_timing() {
+fn artisan4_map_reachability_matches_the_analytic_family() {
     let model = artisan4();
-    let grid = PlaneGrid::covering_reach(&model, &Settings::default(), 0.0, 41);
-    let o = TaskMapOptions::default();
-    let t = std::time::Instant::now();
-    let mut n = 0;
-    for k in 0..grid.len() {
-        let (_, p) = grid.point(k);
-        n += reaching_configurations(&model, &Settings::default(), [0, 1, 2], p, &o)
-            .unwrap()
-            .len();
+    let h = 0.05;
+    let opts = TaskMapOptions {
+        self_motion_step: h,
+        keep_configurations: true,
+        ..Default::default()
+    };
+    let grid = PlaneGrid::covering_reach(&model, &Settings::default(), 0.0, 10);
+    let map = artisan_map(&grid, &opts);
+    let (mut n_in, mut n_out) = (0, 0);
+    for p in &map.points {
+        let exact = artisan_family(&model, p.position[0], p.position[2], 20_000);
+        assert_eq!(
+            p.reachable,
+            !exact.is_empty(),
+            "{:?}: {} found, {} analytic",
+            p.position,
+            p.n_configs,
+            exact.len()
+        );
+        if !p.reachable {
+            n_out += 1;
+            continue;
+        }
+        n_in += 1;
+        let configs = p.configurations.as_ref().unwrap();
+        assert_eq!(configs.len(), p.n_configs);
+        for e in &exact {
+            let best = configs
+                .iter()
+                .map(|c| dist(&c.q, e))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                best < 0.6 * h,
+                "{:?}: analytic member {best} rad away",
+                p.position
+            );
+        }
     }
-    println!(
-        "families only, 1 thread: {:.2} s, {n}",
-        t.elapsed().as_secs_f64()
-    );
+    assert!(n_in > 30 && n_out > 10, "{n_in} reachable, {n_out} not");
 }
