@@ -4,7 +4,7 @@
 use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
-use artisan_workspace::{integrate, Options, Sampler, Sobol, Weight};
+use artisan_workspace::{integrate, replicate_seed, Options, Sampler, Sobol, Weight};
 mod common;
 use common::load;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -36,9 +36,9 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, settings: Settings) 
             })
         });
     }
-    // The kernel alone over the same (unscrambled) Sobol points of the same box, one thread.
+    // The kernel alone over the very points the integrator uses (replicate 0 of seed 0).
     let free = domain.free_dims();
-    let sobol = Sobol::unscrambled(free.len()).unwrap();
+    let sobol = Sobol::scrambled(free.len(), replicate_seed(0, 0)).unwrap();
     let mut u = vec![0.0; free.len()];
     let mut q = domain.lower().to_vec();
     for d in domain.dropped() {

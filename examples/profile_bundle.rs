@@ -39,7 +39,11 @@ fn main() {
         return;
     }
     let lambda_only = std::env::var("LAMBDA_ONLY").is_ok();
-    for k in 0..20000 {
+    let iterations: usize = std::env::var("ITERATIONS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20000);
+    for k in 0..iterations {
         let t = k as f64 * 1e-4;
         let q = [0.3 + t, -0.7, 0.9 - t, 0.5];
         let req = if lambda_only {

@@ -71,6 +71,16 @@ pub struct AnalyzeArgs {
     /// Write the full result as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    /// Also compute the task-space map in the arm's vertical plane (every configuration that
+    /// reaches each grid point, the whole self-motion of a redundant arm) and write it as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub map: Option<PathBuf>,
+    /// Grid points per side of the task-space map.
+    #[arg(long, value_name = "N", default_value_t = 41, requires = "map")]
+    pub map_grid: usize,
+    /// Self-motion sampling step of the map, rad (joint space).
+    #[arg(long, value_name = "RAD", default_value_t = 0.02, requires = "map")]
+    pub map_step: f64,
 }
 
 /// The metric settings, the domain and the sampler of an analysis.
@@ -247,8 +257,83 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
             "interrupted: the statistics above are partial ({} of {} samples)",
             stats.n_samples, stats.n_requested
         );
+        return Ok(false);
     }
-    Ok(!stats.partial)
+    if let Some(path) = &args.map {
+        write_map(args, &model, &plan, &settings_weights, &pool, path)?;
+    }
+    Ok(true)
+}
+
+/// The task-space map (position task only), its summary on stdout and the JSON file.
+fn write_map(
+    args: &AnalyzeArgs,
+    model: &Model,
+    plan: &Plan,
+    weights: &CostWeights,
+    pool: &rayon::ThreadPool,
+    path: &std::path::Path,
+) -> Result<()> {
+    use artisan_workspace::taskmap::{task_map, Pick, PlaneGrid, TaskMapOptions};
+    if args.task != Task::Position {
+        return bad_input("--map needs --task position (maps are of the point's position)");
+    }
+    if args.map_grid < 2 {
+        return bad_input("--map-grid must be at least 2");
+    }
+    let grid = PlaneGrid::arm_plane(model, &plan.settings, args.map_grid);
+    let options = TaskMapOptions {
+        self_motion_step: args.map_step,
+        ..TaskMapOptions::default()
+    };
+    let started = Instant::now();
+    let map = pool
+        .install(|| task_map::<3>(model, &plan.settings, weights, [0, 1, 2], &grid, &options))
+        .map_err(input_error)?;
+    eprintln!(
+        "task-space map computed in {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
+    println!(
+        "\ntask-space map, {}×{} grid in the arm's vertical plane: {} of {} points reachable",
+        grid.nu,
+        grid.nv,
+        map.n_reachable,
+        map.points.len()
+    );
+    println!("{}", map.accuracy.statement);
+    println!(
+        "\n{:<24} {:>14} {:>14} {:>14}   (mean over reachable positions of the value over the self-motion)",
+        "metric", "smallest", "mean", "largest"
+    );
+    for name in [
+        "norm_Lambda",
+        "mean_effective_inertia",
+        "kappa_Lambda",
+        "a_min",
+        "kappa_E0",
+        "C",
+    ] {
+        let Some(k) = map.metric_index(name) else {
+            continue;
+        };
+        let cell = |p| {
+            map.position_average(k, p)
+                .map_or("-".to_string(), |(v, _)| fmt(v))
+        };
+        println!(
+            "{:<24} {:>14} {:>14} {:>14}",
+            name,
+            cell(Pick::Min),
+            cell(Pick::Mean),
+            cell(Pick::Max)
+        );
+    }
+    let text = serde_json::to_string(&map)?;
+    std::fs::write(path, text + "\n")
+        .map_err(|e| input_error(format!("cannot write {}: {e}", path.display())))?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
 }
 
 fn fmt(x: f64) -> String {

@@ -127,33 +127,39 @@ impl Store {
     }
 }
 
-/// Weighted DDSketch (Masson, Rim, Lee 2019): value `x > 0` goes to bucket
-/// `i = ⌈ln x / ln γ⌉` covering `(γ^{i−1}, γ^i]`, negatives likewise by `|x|`, exact zeros
-/// (and `|x| <` [`f64::MIN_POSITIVE`]) to a zero bucket; each bucket sums the weights. A
-/// quantile is answered by the representative `2γ^i/(γ+1)` of the bucket where the
-/// cumulative weight reaches `p · W`, which is within relative error `α = (γ−1)/(γ+1)` of
+/// Weighted DDSketch (Masson, Rim, Lee 2019) with a bit-level logarithmic mapping: a value
+/// `x > 0` goes to bucket `i = bits(x) >> (52 − k)`, i.e. `2^k·f(x)` rounded down with the
+/// linearly interpolated logarithm f(x) = e + (μ − 1) for x = μ·2^e (the exponent and the top
+/// k mantissa bits). A bucket then spans at most a factor γ' = 1 + 2^−k; k is the smallest with
+/// (γ' − 1)/(γ' + 1) ≤ α. Negatives go likewise by `|x|`, exact zeros (and `|x| <`
+/// [`f64::MIN_POSITIVE`]) to a zero bucket; each bucket sums the weights. A quantile is
+/// answered by the representative `2·lo·hi/(lo+hi)` of the bucket where the cumulative weight
+/// reaches `p · W`, which is within relative error `α` of
 /// the weighted lower `p`-quantile of the samples (unless buckets were collapsed, see
 /// [`Store::collapse`]). Merging adds buckets: with a fixed merge order the result is
 /// deterministic.
 #[derive(Debug, Clone)]
 pub(crate) struct Sketch {
-    inv_ln_gamma: f64,
-    gamma: f64,
+    /// Mantissa bits kept in the bucket index.
+    k: u32,
     max_bins: usize,
     pos: Store,
     neg: Store,
     zero: f64,
 }
 
-/// Bucket limit per sign: at α = 0.5 % it spans a factor of about 1e71.
+/// Bucket limit per sign: at α = 0.5 % (k = 7, 128 buckets per octave) it spans 128 octaves,
+/// a factor of about 3e38.
 pub(crate) const SKETCH_MAX_BINS: usize = 1 << 14;
 
 impl Sketch {
     pub(crate) fn new(alpha: f64) -> Self {
-        let gamma = (1.0 + alpha) / (1.0 - alpha);
+        // Smallest k with 2^−k ≤ γ − 1 = 2α/(1 − α), i.e. (γ' − 1)/(γ' + 1) ≤ α.
+        let k = (-(2.0 * alpha / (1.0 - alpha)).log2())
+            .ceil()
+            .clamp(0.0, 52.0) as u32;
         Self {
-            inv_ln_gamma: 1.0 / gamma.ln(),
-            gamma,
+            k,
             max_bins: SKETCH_MAX_BINS,
             pos: Store::default(),
             neg: Store::default(),
@@ -161,9 +167,10 @@ impl Sketch {
         }
     }
 
+    /// Bucket of a positive normal value: its exponent and top k mantissa bits (biased).
     #[inline]
     fn index(&self, m: f64) -> i32 {
-        (m.ln() * self.inv_ln_gamma).ceil() as i32
+        ((m.to_bits() >> (52 - self.k)) as i64 - (1023i64 << self.k)) as i32
     }
 
     #[inline]
@@ -186,8 +193,18 @@ impl Sketch {
         self.zero += o.zero;
     }
 
+    /// Representative of bucket i: the value 2·lo·hi/(lo + hi) between its bounds
+    /// lo = (1 + r/2^k)·2^e, hi = the next bound (i = e·2^k + r), within a relative α of every
+    /// value in the bucket.
     fn value(&self, i: i32) -> f64 {
-        2.0 * self.gamma.powi(i) / (self.gamma + 1.0)
+        let bound = |j: i64| {
+            let scale = 1i64 << self.k;
+            let e = j.div_euclid(scale);
+            let r = j.rem_euclid(scale);
+            (1.0 + r as f64 / scale as f64) * 2f64.powi(e as i32)
+        };
+        let (lo, hi) = (bound(i64::from(i)), bound(i64::from(i) + 1));
+        2.0 * lo * hi / (lo + hi)
     }
 
     /// Weighted lower `p`-quantile estimate, NaN when empty.

@@ -14,7 +14,7 @@ use crate::weight::Weight;
 
 /// Default number of samples per chunk (the unit of work, of reduction and of the
 /// cancellation / progress checks).
-pub const DEFAULT_CHUNK_SIZE: usize = 4096;
+pub const DEFAULT_CHUNK_SIZE: usize = 1024;
 
 /// Progress callback: `(samples done, samples total)`, called once per finished chunk from
 /// whichever worker finished it (so calls may arrive out of order; `done` is monotone in
@@ -233,8 +233,13 @@ impl MetricAcc {
         if squared {
             self.mom_sq.push(a * a, x);
         }
-        self.min = self.min.min(x);
-        self.max = self.max.max(x);
+        // x is finite here (non-finite values never reach push).
+        if x < self.min {
+            self.min = x;
+        }
+        if x > self.max {
+            self.max = x;
+        }
         self.sketch.add(x, a);
     }
 
@@ -398,7 +403,7 @@ impl<I: Integrand> Pass<'_, I> {
         let total = self.chunks_per_rep * self.gens.len() as u64;
         // Chunks are computed in parallel waves and folded strictly in chunk order, so the
         // result is independent of the thread count and memory holds one wave only.
-        let wave = (rayon::current_num_threads() as u64 * 4).max(8);
+        let wave = (rayon::current_num_threads() as u64 * 16).max(16);
         let mut start = 0;
         let mut partial = false;
         while start < total && !partial {

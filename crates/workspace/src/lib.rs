@@ -54,5 +54,7 @@ pub use integrand::{FnIntegrand, Integrand, SampleInfo};
 pub use integrate::{
     integrate, ErrorMethod, MetricStats, Options, ProgressFn, Quantile, Stats, DEFAULT_CHUNK_SIZE,
 };
-pub use sampler::{gauss_legendre, Sampler, Sobol, GAUSS_MAX_ORDER, MAX_POINTS, SOBOL_MAX_DIMS};
+pub use sampler::{
+    gauss_legendre, replicate_seed, Sampler, Sobol, GAUSS_MAX_ORDER, MAX_POINTS, SOBOL_MAX_DIMS,
+};
 pub use weight::{smoothstep, ConditioningBand, LimitMargin, Weight};

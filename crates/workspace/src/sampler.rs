@@ -120,9 +120,10 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Seed of replicate `k` derived from a user seed (independent streams / scrambles).
+/// Seed of replicate `k` derived from a user seed (independent streams / scrambles): replicate
+/// `k` of `Sampler::Sobol { seed, .. }` uses the points of `Sobol::scrambled(d, replicate_seed(seed, k))`.
 #[inline]
-pub(crate) fn replicate_seed(seed: u64, k: u64) -> u64 {
+pub fn replicate_seed(seed: u64, k: u64) -> u64 {
     mix64(seed ^ mix64(GOLDEN.wrapping_mul(k.wrapping_add(1))))
 }
 
