@@ -119,9 +119,11 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
         r
     };
     let phi = r.acos() * third;
-    let two_pi_3: T = lit(2.0 * std::f64::consts::PI / 3.0);
-    let l_max = q + p * lit::<T>(2.0) * phi.cos();
-    let l_min = q + p * lit::<T>(2.0) * (phi + two_pi_3).cos();
+    // cos(φ + 2π/3) = −cos φ / 2 − (√3/2) sin φ: one sin_cos instead of two cos.
+    let (s, c) = phi.sin_cos();
+    let half_sqrt3: T = lit(0.5 * 3f64.sqrt());
+    let l_max = q + p * lit::<T>(2.0) * c;
+    let l_min = q - p * (c + lit::<T>(2.0) * half_sqrt3 * s);
     w[0] = l_min;
     w[1] = q * lit(3.0) - l_min - l_max;
     w[2] = l_max;
