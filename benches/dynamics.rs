@@ -49,6 +49,15 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, q: &[f64]) {
             forward_kinematics(model, &mut data, black_box(q));
             crba(model, &mut data);
             jacobian(model, &mut data, &point);
+            cholesky(&mut data).expect("A is positive definite");
+        })
+    });
+    // The same with nalgebra's dense Cholesky, for comparison.
+    g.bench_function("fk+crba+jacobian+nalgebra_cholesky", |b| {
+        b.iter(|| {
+            forward_kinematics(model, &mut data, black_box(q));
+            crba(model, &mut data);
+            jacobian(model, &mut data, &point);
             chol_buf.copy_from(&data.mass_matrix);
             let taken = std::mem::replace(&mut chol_buf, DMatrix::zeros(0, 0));
             let chol = Cholesky::new(taken).expect("A is positive definite");
@@ -61,6 +70,12 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, q: &[f64]) {
 fn kernels(c: &mut Criterion) {
     let puma = load("puma560/puma560.urdf", "link6", &[]);
     bench_arm(c, "puma560", &puma, &[0.3, -0.7, 0.9, 0.2, -0.4, 0.6]);
+    let puma3 = load(
+        "puma560/puma560.urdf",
+        "link6",
+        &["joint4", "joint5", "joint6"],
+    );
+    bench_arm(c, "puma560_wrist_locked", &puma3, &[0.3, -0.7, 0.9]);
     let artisan = load("artisan4/artisan4.urdf", "wrist", &[]);
     bench_arm(c, "artisan4", &artisan, &[0.3, -0.7, 0.9, 0.5]);
 }

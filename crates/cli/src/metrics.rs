@@ -239,21 +239,21 @@ pub fn opspace_entry<const M: usize>(
         flag_reason(m, settings).map_or(Value::Null, Value::from),
     );
     put("flags", json!(m.flags));
-    put("conditioning", num(m.conditioning));
-    put("kappa_J", num(m.kappa_j));
     let when = |ok: bool, v: Value| if ok { v } else { Value::Null };
+    put("conditioning", when(c.conditioning, num(m.conditioning)));
+    put("kappa_J", when(c.conditioning, num(m.kappa_j)));
     put("Lambda_inv", when(c.lambda, json!(square(&m.lambda_inv))));
     put("Lambda", when(c.lambda, json!(square(&m.lambda))));
     put(
         "Lambda_eigenvalues",
-        when(c.lambda, json!(m.lambda_eigenvalues.as_slice())),
+        when(c.spectrum, json!(m.lambda_eigenvalues.as_slice())),
     );
     put(
         "Lambda_eigenvectors",
         when(c.ellipsoid, json!(square(&m.lambda_eigenvectors))),
     );
-    put("norm_Lambda", when(c.lambda, num(m.norm_lambda)));
-    put("kappa_Lambda", when(c.lambda, num(m.kappa_lambda)));
+    put("norm_Lambda", when(c.spectrum, num(m.norm_lambda)));
+    put("kappa_Lambda", when(c.spectrum, num(m.kappa_lambda)));
     put(
         "mean_effective_inertia",
         when(c.lambda, num(m.mean_effective_inertia)),

@@ -49,6 +49,11 @@ pub struct Data<T = f64> {
     pub bodies: Vec<BodyState<T>>,
     /// Joint-space mass matrix A(q), n×n, reflected rotor inertia included (from `crba`).
     pub mass_matrix: DMatrix<T>,
+    /// Cholesky factor L of A = L Lᵀ, lower triangle (the strict upper triangle is 0), from
+    /// [`crate::cholesky`].
+    pub mass_cholesky: DMatrix<T>,
+    /// 1/L_ii, so that triangular solves multiply instead of divide (from [`crate::cholesky`]).
+    pub mass_cholesky_inv_diag: DVector<T>,
     /// Geometric Jacobian, 6×n: rows 0-2 linear velocity of the operational point, rows 3-5
     /// angular velocity of the tip body, world axes (from `jacobian`).
     pub jacobian: Matrix6xX<T>,
@@ -75,6 +80,8 @@ impl<T: Scalar> Data<T> {
         Data {
             bodies: vec![BodyState::zero(); n],
             mass_matrix: DMatrix::zeros(n, n),
+            mass_cholesky: DMatrix::zeros(n, n),
+            mass_cholesky_inv_diag: DVector::zeros(n),
             jacobian: Matrix6xX::zeros(n),
             op_position: zero3,
             op_rotation: Matrix3::identity(),

@@ -3,7 +3,7 @@
 //! An immutable [`Model`] (built by [`RobotDescription::build_model`]) and a reusable scratch
 //! [`Data`], with free functions named after what they compute, as in Pinocchio:
 //! [`forward_kinematics`], [`jacobian`], [`jdot_qd`], [`rnea`], [`gravity`],
-//! [`coriolis_centrifugal`], [`crba`], [`kinetic_energy`]. Every kernel is generic over the
+//! [`coriolis_centrifugal`], [`crba`], [`cholesky`], [`kinetic_energy`]. Every kernel is generic over the
 //! scalar ([`Scalar`]: `f64`, or dual numbers for exact derivatives) and allocates nothing.
 //!
 //! Units: metres, kilograms, seconds, radians; every vector in world axes unless stated.
@@ -36,7 +36,8 @@ mod urdf;
 pub use actuators::{ActuatorSpec, ActuatorTable};
 pub use data::{BodyState, Data, Spatial};
 pub use dynamics::{
-    coriolis_centrifugal, crba, gravity, joint_moving_no_mass, kinetic_energy, rnea, rnea_with,
+    cholesky, coriolis_centrifugal, crba, gravity, joint_moving_no_mass, kinetic_energy, rnea,
+    rnea_with,
 };
 pub use error::{ErrorKind, Location, ModelError};
 pub use kinematics::{

@@ -220,3 +220,36 @@ proptest! {
         check_rnea_identities(&puma, &config(&puma, &u), &qd);
     }
 }
+
+proptest! {
+    /// The mass-matrix Cholesky factor reproduces A = L Lᵀ and agrees with nalgebra's.
+    #[test]
+    fn mass_matrix_cholesky_reproduces_a(u in proptest::collection::vec(-3.0f64..3.0, 6)) {
+        let model = load("puma560/puma560.urdf", Some("puma560/actuators.toml"), "link6", &[]);
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &u);
+        crba(&model, &mut data);
+        prop_assert!(cholesky(&mut data).is_ok());
+        let l = &data.mass_cholesky;
+        let a = &data.mass_matrix;
+        prop_assert!((l * l.transpose() - a).norm() <= 1e-13 * a.norm());
+        let reference = a.clone().cholesky().unwrap().l();
+        prop_assert!((l - &reference).norm() <= 1e-12 * reference.norm());
+        for i in 0..6 {
+            prop_assert!((data.mass_cholesky_inv_diag[i] * l[(i, i)] - 1.0).abs() < 1e-15);
+        }
+    }
+}
+
+/// A matrix that is not positive definite is refused, naming the first bad pivot.
+#[test]
+fn cholesky_names_the_first_non_positive_pivot() {
+    let model = load("planar2r/planar2r.urdf", None, "tip", &[]);
+    let mut data = Data::new(&model);
+    data.mass_matrix = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+    assert_eq!(cholesky(&mut data), Err(1));
+    data.mass_matrix = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(cholesky(&mut data), Err(0));
+    data.mass_matrix = DMatrix::from_row_slice(2, 2, &[f64::NAN, 0.0, 0.0, 1.0]);
+    assert_eq!(cholesky(&mut data), Err(0));
+}

@@ -12,6 +12,9 @@ mod linalg;
 mod metrics;
 mod settings;
 
-pub use linalg::{det, null_vector, symmetric_eigen, symmetric_eigenvalues};
+pub use linalg::{
+    certainly_well_conditioned, det, null_vector, spd_inverse, symmetric_eigen,
+    symmetric_eigenvalues,
+};
 pub use metrics::{evaluate, Flags, Metrics};
 pub use settings::{CostWeights, GravityBound, InvalidSetting, Norm, Request, Settings};

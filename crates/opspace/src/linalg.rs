@@ -327,3 +327,133 @@ pub fn det<T: Scalar>(mut a: [[T; 6]; 6], k: usize) -> T {
     }
     d
 }
+
+/// Whether the symmetric positive semi-definite matrix G (e.g. W J Jᵀ W) certainly has
+/// λ_min/λ_max ≥ `ratio2`, by the bound λ_min/λ_max ≥ 1/(tr G · tr G⁻¹) (from λ_max ≤ tr G and
+/// 1/λ_min ≤ tr G⁻¹), which is tight to a factor m², with a factor 2 of margin for rounding.
+/// `false` means "not certain", not "ill-conditioned": then compute the eigenvalues.
+pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
+    g: &SMatrix<T, M, M>,
+    ratio2: T,
+) -> bool {
+    let tr = g.trace();
+    if !(tr > T::zero() && tr.is_finite()) {
+        return false;
+    }
+    if M == 3 {
+        // tr G⁻¹ = tr adj(G) / det G: the test needs no division.
+        let m = |r: usize, c: usize| g[(r, c)];
+        let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+        let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
+        let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+        let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
+        let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+        let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+        let tr_adj = c00 + c11 + c22;
+        return det > T::zero()
+            && det.is_finite()
+            && c00 > T::zero()
+            && c11 > T::zero()
+            && c22 > T::zero()
+            && (ratio2 + ratio2) * tr * tr_adj <= det;
+    }
+    // tr G⁻¹ = Σ_k (1/d_k) Σ_j X_kj² for G⁻¹ = Xᵀ D⁻¹ X.
+    let Some((x, dinv)) = ldl_inverse_factor(g) else {
+        return false;
+    };
+    let mut tr_inv = T::zero();
+    for k in 0..M {
+        let mut row = T::zero();
+        for j in 0..=k {
+            row += x[(k, j)] * x[(k, j)];
+        }
+        tr_inv += row * dinv[k];
+    }
+    tr_inv.is_finite() && (ratio2 + ratio2) * tr * tr_inv <= T::one()
+}
+
+/// The inverse of a symmetric positive-definite m×m matrix, `None` when it is not positive
+/// definite (a pivot ≤ 0) or not finite. m = 3 by the adjugate over the determinant (one
+/// division); other m by Cholesky. The result is symmetrized.
+pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
+    let inv = if M == 3 {
+        let m = |r: usize, c: usize| a[(r, c)];
+        let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+        let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
+        let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+        let minor2 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+        let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+        if !(m(0, 0) > T::zero() && minor2 > T::zero() && det > T::zero() && det.is_finite()) {
+            return None;
+        }
+        let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
+        let c12 = m(0, 1) * m(0, 2) - m(0, 0) * m(1, 2);
+        let r = T::one() / det;
+        let mut out = SMatrix::<T, M, M>::zeros();
+        let vals = [[c00, c01, c02], [c01, c11, c12], [c02, c12, minor2]];
+        for (i, row) in vals.iter().enumerate() {
+            for (j, &v) in row.iter().enumerate() {
+                out[(i, j)] = v * r;
+            }
+        }
+        out
+    } else {
+        // A⁻¹ = Xᵀ D⁻¹ X with X = L⁻¹.
+        let (x, dinv) = ldl_inverse_factor(a)?;
+        let mut inv = SMatrix::<T, M, M>::zeros();
+        for j in 0..M {
+            for i in j..M {
+                let mut s = T::zero();
+                for k in i..M {
+                    s += x[(k, i)] * x[(k, j)] * dinv[k];
+                }
+                inv[(i, j)] = s;
+                inv[(j, i)] = s;
+            }
+        }
+        inv
+    };
+    inv.iter().all(|x| x.is_finite()).then_some(inv)
+}
+
+/// X = L⁻¹ (unit lower triangular) and 1/D for the factorization A = L D Lᵀ of a symmetric
+/// positive-definite matrix, so that A⁻¹ = Xᵀ D⁻¹ X; `None` when a pivot is not > 0
+/// (Sylvester: A is then not positive definite). No square roots; one division per pivot.
+fn ldl_inverse_factor<T: Scalar, const M: usize>(
+    a: &SMatrix<T, M, M>,
+) -> Option<(SMatrix<T, M, M>, SVector<T, M>)> {
+    // Column j of `w` holds L_ij d_j (i > j), so L_ij = w_ij / d_j.
+    let mut l = SMatrix::<T, M, M>::identity();
+    let mut w = SMatrix::<T, M, M>::zeros();
+    let mut dinv = SVector::<T, M>::zeros();
+    for j in 0..M {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * w[(j, k)];
+        }
+        if !(d > T::zero() && d.is_finite()) {
+            return None;
+        }
+        let r = T::one() / d;
+        dinv[j] = r;
+        for i in j + 1..M {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * w[(j, k)];
+            }
+            w[(i, j)] = s;
+            l[(i, j)] = s * r;
+        }
+    }
+    let mut x = SMatrix::<T, M, M>::identity();
+    for j in 0..M {
+        for i in j + 1..M {
+            let mut s = -l[(i, j)];
+            for k in j + 1..i {
+                s -= l[(i, k)] * x[(k, j)];
+            }
+            x[(i, j)] = s;
+        }
+    }
+    Some((x, dinv))
+}

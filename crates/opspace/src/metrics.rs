@@ -1,12 +1,15 @@
 //! The per-configuration operational-space metrics (SPEC §2-§4) into a reusable buffer.
 
-use crate::linalg::{det, null_vector, symmetric_eigen, symmetric_eigenvalues};
+use crate::linalg::{
+    certainly_well_conditioned, det, null_vector, spd_inverse, symmetric_eigen,
+    symmetric_eigenvalues,
+};
 use crate::settings::{CostWeights, GravityBound, Norm, Request, Settings};
 use artisan_dynamics::{
-    coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, lit,
+    cholesky, coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, lit,
     point_acceleration_from_rnea, Data, Model, Scalar,
 };
-use nalgebra::{Cholesky, Const, DMatrix, DVector, Dyn, OMatrix, SMatrix, SVector, Vector3};
+use nalgebra::{Const, DMatrix, DVector, Dyn, OMatrix, SMatrix, SVector, Vector3};
 
 /// Why a configuration is flagged. Several can hold at once.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -125,8 +128,8 @@ pub struct Metrics<T: Scalar, const M: usize> {
     pub cost_terms: [T; 3],
     /// C = Σ wᵢ Cᵢ.
     pub cost: T,
-    chol: DMatrix<T>,
-    y: OMatrix<T, Dyn, Const<M>>,
+    jrows: Vec<SVector<T, M>>,
+    y: Vec<SVector<T, M>>,
     qd_s: Vec<T>,
     centres_v: Vec<SVector<T, M>>,
     normals: Vec<SVector<T, M>>,
@@ -196,8 +199,8 @@ impl<T: Scalar, const M: usize> Metrics<T, M> {
             manipulability_torque: z,
             cost_terms: [z; 3],
             cost: z,
-            chol: DMatrix::zeros(n, n),
-            y: nm(),
+            jrows: vec![SVector::zeros(); n],
+            y: vec![SVector::zeros(); n],
             qd_s: vec![z; n],
             centres_v: vec![SVector::zeros(); 1usize << n.saturating_sub(1)],
             normals: Vec::with_capacity(combos),
@@ -332,6 +335,8 @@ fn w_row<T: Scalar>(row: usize, length: T) -> T {
 ///
 /// A kinematic singularity (σ_min(WJ)/σ_max(WJ) < `settings.singular_ratio`) or m > n sets the
 /// flag and stops after the Jacobian: Λ and everything after it are then not in `out.computed`.
+/// The singular values of WJ (`sigma_j`, `conditioning`, `kappa_j`) are computed when
+/// `request.conditioning` is set and whenever a configuration is flagged.
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate<T: Scalar, const M: usize>(
     model: &Model<T>,
@@ -357,37 +362,48 @@ pub fn evaluate<T: Scalar, const M: usize>(
     forward_kinematics(model, data, q);
     jacobian(model, data, &point);
     for i in 0..n {
+        let col = data.jacobian.column(i);
+        let row = SVector::<T, M>::from_fn(|a, _| col[out.rows[a]]);
+        out.jrows[i] = row;
         for a in 0..M {
-            out.jt[(i, a)] = data.jacobian[(out.rows[a], i)];
+            out.jt[(i, a)] = row[a];
         }
     }
-    // Conditioning of WJ.
-    let mut wjjw: SMatrix<T, M, M> = gram(&out.jt);
+    // Conditioning of WJ: exact singular values when asked for or when the cheap bound
+    // det/trᵐ cannot certify σ_min/σ_max ≥ the threshold.
+    let mut wjjw = out
+        .jrows
+        .iter()
+        .fold(SMatrix::<T, M, M>::zeros(), |g, r| g + r * r.transpose());
     for a in 0..M {
         for c in 0..M {
             wjjw[(a, c)] *= w_row(out.rows[a], length) * w_row(out.rows[c], length);
         }
     }
-    let s2 = symmetric_eigenvalues(&wjjw);
-    out.sigma_j = s2.map(|x| if x > T::zero() { x.sqrt() } else { T::zero() });
-    let (smin, smax) = (out.sigma_j[0], out.sigma_j[M - 1]);
-    out.conditioning = if smax > T::zero() {
-        smin / smax
-    } else {
-        T::zero()
-    };
-    out.kappa_j = if smin > T::zero() {
-        smax / smin
-    } else {
-        lit(f64::INFINITY)
-    };
-    if n < M {
-        out.flags.task_exceeds_joints = true;
-        return;
-    }
-    if out.conditioning < lit(settings.singular_ratio) || smax == T::zero() {
-        out.flags.kinematic_singularity = true;
-        return;
+    let ratio: T = lit(settings.singular_ratio);
+    if req.conditioning || n < M || !certainly_well_conditioned(&wjjw, ratio * ratio) {
+        let s2 = symmetric_eigenvalues(&wjjw);
+        out.sigma_j = s2.map(|x| if x > T::zero() { x.sqrt() } else { T::zero() });
+        let (smin, smax) = (out.sigma_j[0], out.sigma_j[M - 1]);
+        out.conditioning = if smax > T::zero() {
+            smin / smax
+        } else {
+            T::zero()
+        };
+        out.kappa_j = if smin > T::zero() {
+            smax / smin
+        } else {
+            lit(f64::INFINITY)
+        };
+        out.computed.conditioning = true;
+        if n < M {
+            out.flags.task_exceeds_joints = true;
+            return;
+        }
+        if out.conditioning < ratio || smax == T::zero() {
+            out.flags.kinematic_singularity = true;
+            return;
+        }
     }
     let needs_x = req.lambda || req.polytope || req.accel;
     if !needs_x {
@@ -396,74 +412,67 @@ pub fn evaluate<T: Scalar, const M: usize>(
 
     // A = L Lᵀ; Y = L⁻¹ Jᵀ; Λ⁻¹ = Yᵀ Y; Eᵀ = A⁻¹ Jᵀ = L⁻ᵀ Y.
     crba(model, data);
-    let mut buf = std::mem::replace(&mut out.chol, DMatrix::zeros(0, 0));
-    buf.copy_from(&data.mass_matrix);
-    match Cholesky::new(buf) {
-        Some(c) => out.chol = c.unpack(),
-        None => {
-            out.chol = DMatrix::zeros(n, n);
-            out.flags.mass_matrix_singular = true;
-            return;
-        }
+    if cholesky(data).is_err() {
+        out.flags.mass_matrix_singular = true;
+        return;
     }
-    // Forward substitution L Y = Jᵀ, row by row (each row is an m-vector).
+    let l = data.mass_cholesky.as_slice(); // column-major: (i, k) at k * n + i
+    let rd = data.mass_cholesky_inv_diag.as_slice();
+    // Forward substitution L Y = Jᵀ, row by row (each row an m-vector).
+    let mut lambda_inv = SMatrix::<T, M, M>::zeros();
     for i in 0..n {
-        let mut row = SVector::<T, M>::from_fn(|a, _| out.jt[(i, a)]);
+        let mut row = out.jrows[i];
         for k in 0..i {
-            let l = out.chol[(i, k)];
-            for a in 0..M {
-                row[a] -= l * out.y[(k, a)];
-            }
+            row -= out.y[k] * l[k * n + i];
         }
-        let d = out.chol[(i, i)];
-        for a in 0..M {
-            out.y[(i, a)] = row[a] / d;
-        }
+        row *= rd[i];
+        out.y[i] = row;
+        lambda_inv += row * row.transpose();
     }
-    out.lambda_inv = gram(&out.y);
+    out.lambda_inv = lambda_inv;
     if req.jbar || req.polytope || req.accel {
         // Back substitution Lᵀ Eᵀ = Y.
         for i in (0..n).rev() {
-            let mut row = SVector::<T, M>::from_fn(|a, _| out.y[(i, a)]);
+            let mut row = out.y[i];
             for k in i + 1..n {
-                let l = out.chol[(k, i)];
+                let lki = l[i * n + k];
                 for a in 0..M {
-                    row[a] -= l * out.et[(k, a)];
+                    row[a] -= lki * out.et[(k, a)];
                 }
             }
-            let d = out.chol[(i, i)];
+            row *= rd[i];
             for a in 0..M {
-                out.et[(i, a)] = row[a] / d;
+                out.et[(i, a)] = row[a];
             }
         }
     }
 
     if req.lambda {
-        // Λ = (Λ⁻¹)⁻¹ by Cholesky; its eigenvalues are 1/μ for the eigenvalues μ of Λ⁻¹.
-        let mu = symmetric_eigenvalues(&out.lambda_inv);
-        // Λ⁻¹ is positive definite (μ_min > 0); nalgebra inverts m ≤ 4 in closed form.
-        let Some(lambda) = (mu[0] > T::zero())
-            .then(|| out.lambda_inv.try_inverse())
-            .flatten()
-        else {
+        // Λ = (Λ⁻¹)⁻¹; Λ⁻¹ is positive definite when J has full rank and A is.
+        let Some(lambda) = spd_inverse(&out.lambda_inv) else {
             out.flags.kinematic_singularity = true;
             return;
         };
-        out.lambda = (lambda + lambda.transpose()) * lit::<T>(0.5);
-        for k in 0..M {
-            out.lambda_eigenvalues[M - 1 - k] = T::one() / mu[k];
+        out.lambda = lambda;
+        out.mean_effective_inertia = out.lambda.trace() / lit(M as f64);
+        out.computed.lambda = true;
+        if req.spectrum {
+            // The eigenvalues of Λ are 1/μ for the eigenvalues μ > 0 of Λ⁻¹.
+            let mu = symmetric_eigenvalues(&out.lambda_inv);
+            for k in 0..M {
+                out.lambda_eigenvalues[M - 1 - k] = T::one() / mu[k];
+            }
+            let (nl, kl) = norm_and_kappa(&out.lambda_eigenvalues, settings.norm);
+            out.norm_lambda = nl;
+            out.kappa_lambda = kl;
+            out.computed.spectrum = true;
         }
         if req.ellipsoid {
             let mut v = SMatrix::<T, M, M>::identity();
             symmetric_eigen(&out.lambda, Some(&mut v));
             out.lambda_eigenvectors = v;
+            out.computed.ellipsoid = true;
         }
-        let (nl, kl) = norm_and_kappa(&out.lambda_eigenvalues, settings.norm);
-        out.norm_lambda = nl;
-        out.kappa_lambda = kl;
-        out.mean_effective_inertia = out.lambda.trace() / lit(M as f64);
-        out.computed.lambda = true;
-        out.computed.ellipsoid = req.ellipsoid;
     }
 
     if req.jbar || req.polytope || req.accel {
@@ -544,7 +553,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
         let recip = |x: T| if x > T::zero() { T::one() / x } else { inf };
         let [a1, a2, a3] = weights.alpha.map(lit::<T>);
         let [w1, w2, w3] = weights.w.map(lit::<T>);
-        let c1 = if req.lambda && weights.w[0] != 0.0 {
+        let c1 = if req.spectrum && weights.w[0] != 0.0 {
             out.norm_lambda + a1 * out.kappa_lambda
         } else {
             T::zero()

@@ -153,8 +153,13 @@ impl Default for CostWeights {
 /// Which groups of quantities to compute; a group computes what it depends on and nothing more.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct Request {
-    /// Λ⁻¹, Λ, its eigenvalues, ‖Λ‖, κ(Λ), trace(Λ)/m.
+    /// The singular values of WJ, the conditioning r = σ_min/σ_max and κ(WJ). Without it the
+    /// singularity test takes a cheap certain bound and computes them only near a singularity.
+    pub conditioning: bool,
+    /// Λ⁻¹, Λ, trace(Λ)/m.
     pub lambda: bool,
+    /// The eigenvalues of Λ, ‖Λ‖ and κ(Λ).
+    pub spectrum: bool,
     /// Eigenvectors of Λ (the inertia ellipsoid).
     pub ellipsoid: bool,
     /// J̄, Nᵀ, p, ḡ.
@@ -179,7 +184,9 @@ impl Request {
     /// Everything.
     pub fn all() -> Self {
         Request {
+            conditioning: true,
             lambda: true,
+            spectrum: true,
             ellipsoid: true,
             jbar: true,
             mu: true,
@@ -191,7 +198,7 @@ impl Request {
             cost: true,
         }
     }
-    /// Λ alone.
+    /// The matrix Λ alone (with Λ⁻¹ and trace(Λ)/m, not its spectrum).
     pub fn lambda() -> Self {
         Request {
             lambda: true,
@@ -209,6 +216,7 @@ impl Request {
     pub fn cost(weights: &CostWeights) -> Self {
         Request {
             lambda: weights.w[0] != 0.0,
+            spectrum: weights.w[0] != 0.0,
             accel: weights.w[1] != 0.0,
             velocity: weights.w[2] != 0.0,
             cost: true,
@@ -218,14 +226,14 @@ impl Request {
     /// The request closed under dependencies.
     pub(crate) fn closed(mut self, weights: &CostWeights) -> Self {
         if self.cost {
-            self.lambda |= weights.w[0] != 0.0;
+            self.spectrum |= weights.w[0] != 0.0;
             self.accel |= weights.w[1] != 0.0;
             self.velocity |= weights.w[2] != 0.0;
         }
         self.velocity |= self.polytope_velocity;
         self.accel |= self.velocity || self.manipulability;
         self.jbar |= self.accel || self.mu || self.velocity;
-        self.lambda |= self.jbar || self.ellipsoid;
+        self.lambda |= self.jbar || self.ellipsoid || self.spectrum;
         self
     }
 }

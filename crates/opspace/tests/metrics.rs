@@ -578,3 +578,91 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    /// The cheap singularity certificate 1/(tr G tr G⁻¹) never passes a matrix whose exact eigenvalue
+    /// ratio is below the threshold, and passes well-conditioned ones (eigenvalues chosen,
+    /// random rotation). 3×3 and 6×6.
+    #[test]
+    fn conditioning_certificate_is_sound(
+        logs in proptest::collection::vec(-9.0f64..0.0, 6),
+        angles in proptest::collection::vec(-3.2f64..3.2, 6),
+        ratio_exp in 1.0f64..8.0,
+    ) {
+        let ratio2 = 10f64.powf(-ratio_exp);
+        let rot3 = nalgebra::Rotation3::from_euler_angles(angles[0], angles[1], angles[2]);
+        let d3 = SMatrix::<f64, 3, 3>::from_diagonal(&SVector::from_fn(|i, _| 10f64.powf(logs[i])));
+        let g3 = rot3.matrix() * d3 * rot3.matrix().transpose();
+        let exact3 = 10f64.powf(logs[..3].iter().copied().fold(f64::INFINITY, f64::min)
+            - logs[..3].iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        let certain3 = certainly_well_conditioned(&g3, ratio2);
+        prop_assert!(!certain3 || exact3 >= ratio2 * (1.0 - 1e-9), "{exact3} < {ratio2}");
+        // tr G tr G⁻¹ ≤ m²/ratio: certified once the ratio clears the threshold by 2m².
+        prop_assert!(exact3 <= 18.0 * ratio2 * (1.0 + 1e-9) || certain3, "{exact3} vs {ratio2}");
+        // 6×6: a block rotation of two 3×3 blocks mixed by a Givens rotation.
+        let mut q6 = SMatrix::<f64, 6, 6>::identity();
+        q6.fixed_view_mut::<3, 3>(0, 0).copy_from(rot3.matrix());
+        let rot_b = nalgebra::Rotation3::from_euler_angles(angles[3], angles[4], angles[5]);
+        q6.fixed_view_mut::<3, 3>(3, 3).copy_from(rot_b.matrix());
+        let (s, c) = angles[3].sin_cos();
+        let mut giv = SMatrix::<f64, 6, 6>::identity();
+        giv[(0, 0)] = c; giv[(0, 5)] = -s; giv[(5, 0)] = s; giv[(5, 5)] = c;
+        let q6 = giv * q6;
+        let d6 = SMatrix::<f64, 6, 6>::from_diagonal(&SVector::from_fn(|i, _| 10f64.powf(logs[i])));
+        let g6 = q6 * d6 * q6.transpose();
+        let lmin = logs.iter().copied().fold(f64::INFINITY, f64::min);
+        let lmax = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let exact6 = 10f64.powf(lmin - lmax);
+        let certain6 = certainly_well_conditioned(&g6, ratio2);
+        prop_assert!(!certain6 || exact6 >= ratio2 * (1.0 - 1e-9));
+        prop_assert!(exact6 <= 72.0 * ratio2 * (1.0 + 1e-9) || certain6, "{exact6} vs {ratio2}");
+    }
+
+    /// The SPD inverse agrees with nalgebra's LU inverse and refuses indefinite matrices.
+    #[test]
+    fn spd_inverse_matches_lu(v in proptest::collection::vec(-2.0f64..2.0, 36), shift in -1.0f64..3.0) {
+        let a3 = SMatrix::<f64, 3, 3>::from_fn(|i, j| v[i * 3 + j]);
+        let s3 = a3 * a3.transpose() + SMatrix::<f64, 3, 3>::identity() * shift;
+        let a6 = SMatrix::<f64, 6, 6>::from_fn(|i, j| v[i * 6 + j]);
+        let s6 = a6 * a6.transpose() + SMatrix::<f64, 6, 6>::identity() * shift;
+        for (pd, inv, lu, norm) in [
+            (s3.symmetric_eigen().eigenvalues.min() > 0.0, spd_inverse(&s3).map(|m| m.norm()),
+             s3.try_inverse().map(|m| m.norm()), s3.norm()),
+            (s6.symmetric_eigen().eigenvalues.min() > 0.0, spd_inverse(&s6).map(|m| m.norm()),
+             s6.try_inverse().map(|m| m.norm()), s6.norm()),
+        ] {
+            prop_assert_eq!(inv.is_some(), pd);
+            if let (Some(a), Some(b)) = (inv, lu) {
+                // Condition-number-sized tolerance: ‖Δ(A⁻¹)‖ ≲ ε κ ‖A⁻¹‖.
+                let kappa = a * norm;
+                prop_assert!((a - b).abs() <= 1e-12 * kappa * b.max(1.0), "{a} vs {b}");
+            }
+        }
+        if let Some(i3) = spd_inverse(&s3) {
+            let e = (s3 * i3 - SMatrix::<f64, 3, 3>::identity()).norm();
+            prop_assert!(e <= 1e-10 * i3.norm() * s3.norm(), "{e}");
+        }
+    }
+
+    /// The singularity flag of a request without the conditioning group (cheap certificate)
+    /// equals the flag of the exact test, and the results it computes agree bit for bit,
+    /// over configurations that include near-singular ones (threshold raised to 0.1).
+    #[test]
+    fn cheap_singularity_test_agrees_with_exact(u in proptest::collection::vec(0.0f64..1.0, 4)) {
+        let model = artisan();
+        let q = mid_config(&model, &u);
+        let s = Settings::default().with_singular_ratio(0.1);
+        let full = eval::<3>(&model, &q, &[0.0; 4], &s);
+        let mut data = Data::new(&model);
+        let mut m = Metrics::<f64, 3>::new(&model);
+        evaluate(&model, &mut data, &mut m, &s, &CostWeights::default(), &q, &[0.0; 4], Request::lambda());
+        prop_assert_eq!(m.flags.kinematic_singularity, full.flags.kinematic_singularity);
+        prop_assert_eq!(m.computed.lambda, full.computed.lambda);
+        if m.computed.lambda {
+            prop_assert_eq!(m.lambda, full.lambda);
+            prop_assert!(!m.computed.spectrum);
+        } else {
+            prop_assert!(m.computed.conditioning && m.conditioning < 0.1);
+        }
+    }
+}
