@@ -49,6 +49,17 @@ impl Moments {
         self.m2 += a * d * (x - self.mean);
     }
 
+    /// [`Moments::push`] with the new total weight `w_new = self.w + a` and the ratio
+    /// `r = a / w_new` computed by the caller (shared by metrics that saw the same samples:
+    /// the result is bit-for-bit that of `push`).
+    #[inline]
+    pub(crate) fn push_with_ratio(&mut self, a: f64, x: f64, w_new: f64, r: f64) {
+        self.w = w_new;
+        let d = x - self.mean;
+        self.mean += d * r;
+        self.m2 += a * d * (x - self.mean);
+    }
+
     pub(crate) fn merge(&mut self, o: &Moments) {
         if o.w == 0.0 {
             return;
@@ -184,6 +195,23 @@ impl Sketch {
         } else {
             let i = self.index(m);
             self.neg.add(i, a, self.max_bins);
+        }
+    }
+
+    /// Adds the values `xs` with weights `ws` in order, skipping NaN; the same as
+    /// [`Sketch::add`] one by one, with a fast path for a positive value whose bucket exists.
+    pub(crate) fn add_all(&mut self, xs: &[f64], ws: &[f64]) {
+        for (&x, &a) in xs.iter().zip(ws) {
+            if x >= f64::MIN_POSITIVE {
+                let k = self.index(x).wrapping_sub(self.pos.offset) as u32 as usize;
+                if let Some(b) = self.pos.bins.get_mut(k) {
+                    *b += a;
+                    continue;
+                }
+            }
+            if !x.is_nan() {
+                self.add(x, a);
+            }
         }
     }
 

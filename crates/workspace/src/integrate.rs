@@ -209,7 +209,12 @@ struct MetricAcc {
     mom_sq: Moments,
     min: f64,
     max: f64,
+    /// The quantile sketch (of the whole pass; chunk accumulators leave it empty).
     sketch: Sketch,
+    /// A chunk's values in sample order, one per positive-weight sample (NaN where the value
+    /// was not finite), added to the pass's sketch when the chunk is folded: the sketch then
+    /// sees every sample in a fixed order, and chunks need no sketch storage of their own.
+    raw: Vec<f64>,
     n_nonfinite: u64,
     w_nonfinite: f64,
 }
@@ -222,16 +227,31 @@ impl MetricAcc {
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
             sketch: Sketch::new(alpha),
+            raw: Vec::new(),
             n_nonfinite: 0,
             w_nonfinite: 0.0,
         }
     }
 
+    /// Adds sample x with weight a. `shared` holds the running totals (w, w_sq) before this
+    /// sample over every sample of the chunk so far, with their updated values and ratios
+    /// a/w and a²/w_sq: a metric that saw all of them (no non-finite value) reuses the
+    /// ratios instead of dividing, with the same result bit for bit.
     #[inline]
-    fn push(&mut self, a: f64, x: f64, squared: bool) {
-        self.mom.push(a, x);
+    fn push(&mut self, a: f64, x: f64, squared: bool, shared: &SharedRatio) {
+        if self.mom.w == shared.w {
+            self.mom.push_with_ratio(a, x, shared.w_new, shared.r);
+        } else {
+            self.mom.push(a, x);
+        }
         if squared {
-            self.mom_sq.push(a * a, x);
+            let a2 = a * a;
+            if self.mom_sq.w == shared.w_sq {
+                self.mom_sq
+                    .push_with_ratio(a2, x, shared.w_sq_new, shared.r_sq);
+            } else {
+                self.mom_sq.push(a2, x);
+            }
         }
         // x is finite here (non-finite values never reach push).
         if x < self.min {
@@ -240,18 +260,30 @@ impl MetricAcc {
         if x > self.max {
             self.max = x;
         }
-        self.sketch.add(x, a);
+        self.raw.push(x);
     }
 
-    fn merge(&mut self, o: &Self) {
+    /// Folds chunk accumulator `o` in; `weights` are the sample weights of `o.raw`.
+    fn merge(&mut self, o: &Self, weights: &[f64]) {
         self.mom.merge(&o.mom);
         self.mom_sq.merge(&o.mom_sq);
         self.min = self.min.min(o.min);
         self.max = self.max.max(o.max);
         self.sketch.merge(&o.sketch);
+        self.sketch.add_all(&o.raw, weights);
         self.n_nonfinite += o.n_nonfinite;
         self.w_nonfinite += o.w_nonfinite;
     }
+}
+
+/// Running weight totals of a chunk before one sample, and after it with the Welford ratios.
+struct SharedRatio {
+    w: f64,
+    w_new: f64,
+    r: f64,
+    w_sq: f64,
+    w_sq_new: f64,
+    r_sq: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -263,11 +295,18 @@ struct Acc {
     n_bad_weight: u64,
     n_positive: u64,
     weight: Sum,
+    /// A chunk's positive sample weights in sample order (see [`MetricAcc::raw`]).
+    weights: Vec<f64>,
     metrics: Vec<MetricAcc>,
 }
 
 impl Acc {
-    fn new(m: usize, alpha: f64) -> Self {
+    /// The accumulator of a pass (`capacity` 0) or of a chunk of `capacity` samples.
+    fn new(m: usize, alpha: f64, capacity: usize) -> Self {
+        let metric = || MetricAcc {
+            raw: Vec::with_capacity(capacity),
+            ..MetricAcc::new(alpha)
+        };
         Self {
             n: 0,
             n_zero: 0,
@@ -276,7 +315,8 @@ impl Acc {
             n_bad_weight: 0,
             n_positive: 0,
             weight: Sum::default(),
-            metrics: vec![MetricAcc::new(alpha); m],
+            weights: Vec::with_capacity(capacity),
+            metrics: (0..m).map(|_| metric()).collect(),
         }
     }
 
@@ -289,7 +329,7 @@ impl Acc {
         self.n_positive += o.n_positive;
         self.weight.merge(&o.weight);
         for (a, b) in self.metrics.iter_mut().zip(&o.metrics) {
-            a.merge(b);
+            a.merge(b, &o.weights);
         }
     }
 }
@@ -298,6 +338,8 @@ struct Worker<S> {
     scratch: S,
     q: Vec<f64>,
     u: Vec<f64>,
+    /// Sampler state carried between consecutive points of a chunk.
+    state: Vec<u32>,
     out: Vec<f64>,
 }
 
@@ -337,6 +379,7 @@ impl<I: Integrand> Pass<'_, I> {
             scratch: self.integrand.scratch(),
             q,
             u: vec![0.0; self.free.len()],
+            state: vec![0; self.free.len()],
             out: vec![f64::NAN; self.m],
         }
     }
@@ -351,10 +394,17 @@ impl<I: Integrand> Pass<'_, I> {
         let start = c * cs;
         let end = (start + cs).min(self.n);
         let gen = &self.gens[k];
-        let mut acc = Acc::new(self.m, self.opts.quantile_accuracy);
-        let Worker { scratch, q, u, out } = st;
+        let mut acc = Acc::new(self.m, self.opts.quantile_accuracy, (end - start) as usize);
+        let Worker {
+            scratch,
+            q,
+            u,
+            state,
+            out,
+        } = st;
+        let (mut w_run, mut w_sq_run) = (0.0f64, 0.0f64);
         for i in start..end {
-            let rho = gen.point(i, u);
+            let rho = gen.next_point(i, i == start, state, u);
             for (j, &d) in self.free.iter().enumerate() {
                 q[d] = self.lo[j] + self.width[j] * u[j];
             }
@@ -377,11 +427,23 @@ impl<I: Integrand> Pass<'_, I> {
             let a = self.volume * rho * w;
             acc.n_positive += 1;
             acc.weight.add(a);
+            acc.weights.push(a);
+            let (w_new, w_sq_new) = (w_run + a, w_sq_run + a * a);
+            let shared = SharedRatio {
+                w: w_run,
+                w_new,
+                r: a / w_new,
+                w_sq: w_sq_run,
+                w_sq_new,
+                r_sq: (a * a) / w_sq_new,
+            };
+            (w_run, w_sq_run) = (w_new, w_sq_new);
             let mut any_nonfinite = false;
             for (ma, &x) in acc.metrics.iter_mut().zip(out.iter()) {
                 if x.is_finite() {
-                    ma.push(a, x, self.need_sq);
+                    ma.push(a, x, self.need_sq, &shared);
                 } else {
+                    ma.raw.push(f64::NAN);
                     ma.n_nonfinite += 1;
                     ma.w_nonfinite += a;
                     any_nonfinite = true;
@@ -398,35 +460,50 @@ impl<I: Integrand> Pass<'_, I> {
 
     fn run(&self) -> PassResult {
         let alpha = self.opts.quantile_accuracy;
-        let mut acc = Acc::new(self.m, alpha);
+        let mut acc = Acc::new(self.m, alpha, 0);
         let mut reps = vec![vec![Moments::default(); self.m]; self.gens.len()];
         let total = self.chunks_per_rep * self.gens.len() as u64;
         // Chunks are computed in parallel waves and folded strictly in chunk order, so the
-        // result is independent of the thread count and memory holds one wave only.
+        // result is independent of the thread count. The fold of one wave overlaps the
+        // computation of the next (memory holds two waves).
         let wave = (rayon::current_num_threads() as u64 * 16).max(16);
-        let mut start = 0;
-        let mut partial = false;
-        while start < total && !partial {
+        let compute = |start: u64| -> Vec<Option<(usize, Acc)>> {
             let end = (start + wave).min(total);
-            let results: Vec<Option<(usize, Acc)>> = (start..end)
+            (start..end)
                 .into_par_iter()
                 .map_init(|| self.worker(), |st, ci| self.chunk(st, ci))
-                .collect();
-            for r in results {
-                match r {
-                    Some((k, a)) => {
-                        for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
-                            rm.merge(&am.mom);
-                        }
-                        acc.merge(&a);
+                .collect()
+        };
+        // Folds one wave; `false` when it met a cancelled chunk (the rest is dropped).
+        let fold =
+            |results: Vec<Option<(usize, Acc)>>, acc: &mut Acc, reps: &mut [Vec<Moments>]| {
+                for r in results {
+                    let Some((k, a)) = r else {
+                        return false;
+                    };
+                    for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
+                        rm.merge(&am.mom);
                     }
-                    None => {
-                        partial = true;
-                        break;
-                    }
+                    acc.merge(&a);
                 }
+                true
+            };
+        let mut start = 0;
+        let mut pending = (start < total).then(|| compute(start));
+        start += wave;
+        let mut partial = false;
+        while let Some(results) = pending.take() {
+            let next = start;
+            let (complete, computed) = rayon::join(
+                || fold(results, &mut acc, &mut reps),
+                || (next < total).then(|| compute(next)),
+            );
+            start += wave;
+            if !complete {
+                partial = true;
+                break;
             }
-            start = end;
+            pending = computed;
         }
         PassResult { acc, reps, partial }
     }

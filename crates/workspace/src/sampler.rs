@@ -137,6 +137,8 @@ pub fn replicate_seed(seed: u64, k: u64) -> u64 {
 #[derive(Debug, Clone)]
 pub struct Sobol {
     dirs: Vec<[u32; 32]>,
+    /// `prefix[d][k] = v[0] ^ … ^ v[k]`: going from index i − 1 to i flips bits 0..=ctz(i).
+    prefix: Vec<[u32; 32]>,
     scramble: Option<Vec<u32>>,
 }
 
@@ -178,8 +180,19 @@ impl Sobol {
             }
             dirs.push(v);
         }
+        let prefix = dirs
+            .iter()
+            .map(|v| {
+                let mut p = *v;
+                for k in 1..32 {
+                    p[k] ^= p[k - 1];
+                }
+                p
+            })
+            .collect();
         Ok(Self {
             dirs,
+            prefix,
             scramble: None,
         })
     }
@@ -219,6 +232,45 @@ impl Sobol {
                 x = owen_scramble(x, sc[j]);
             }
             *o = x;
+        }
+    }
+
+    /// The unscrambled integer coordinates of point `index`, the state that
+    /// [`Sobol::advance`] steps on.
+    #[inline]
+    pub fn raw(&self, index: u32, state: &mut [u32]) {
+        for (v, o) in self.dirs.iter().zip(state.iter_mut()) {
+            let mut x = 0u32;
+            let mut i = index;
+            while i != 0 {
+                let k = i.trailing_zeros();
+                x ^= v[k as usize];
+                i &= i - 1;
+            }
+            *o = x;
+        }
+    }
+
+    /// Steps `state` from the raw coordinates of point `index − 1` to those of point `index`
+    /// (`index ≥ 1`): one XOR per dimension, exactly [`Sobol::raw`]`(index)`.
+    #[inline]
+    pub fn advance(&self, index: u32, state: &mut [u32]) {
+        let k = index.trailing_zeros() as usize;
+        for (p, x) in self.prefix.iter().zip(state.iter_mut()) {
+            *x ^= p[k];
+        }
+    }
+
+    /// The point in `(0, 1)^dims` of raw coordinates `state`: scrambled, then
+    /// `(x + 1/2)/2³²`. `raw` then `finish` is [`Sobol::point`].
+    #[inline]
+    pub fn finish(&self, state: &[u32], out: &mut [f64]) {
+        for (j, (&x, o)) in state.iter().zip(out.iter_mut()).enumerate() {
+            let x = match &self.scramble {
+                Some(sc) => owen_scramble(x, sc[j]),
+                None => x,
+            };
+            *o = (f64::from(x) + 0.5) * (1.0 / 4_294_967_296.0);
         }
     }
 
@@ -344,6 +396,25 @@ impl PointGen {
                 }
             }
         })
+    }
+
+    /// [`PointGen::point`] for consecutive indices: `state` (one word per dimension) carries
+    /// the Sobol coordinates from point `i − 1` unless `first`, so that a Sobol point costs one
+    /// XOR per dimension instead of one per set bit of `i`. The same points, bit for bit.
+    #[inline]
+    pub(crate) fn next_point(&self, i: u64, first: bool, state: &mut [u32], u: &mut [f64]) -> f64 {
+        match self {
+            Self::Sobol { sobol, inv_n } => {
+                if first {
+                    sobol.raw(i as u32, state);
+                } else {
+                    sobol.advance(i as u32, state);
+                }
+                sobol.finish(state, u);
+                *inv_n
+            }
+            _ => self.point(i, u),
+        }
     }
 
     /// Writes point `i` (in `(0,1)^d`, `[0,1]^d` for Gauss) into `u` and returns its

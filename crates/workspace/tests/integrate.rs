@@ -114,6 +114,30 @@ fn unscrambled_sobol_matches_sobol_burley() {
     }
 }
 
+/// Stepping the Sobol state point by point (one XOR per dimension) gives exactly the points
+/// computed directly, from any start index, scrambled or not.
+#[test]
+fn incremental_sobol_matches_direct_points() {
+    for s in [
+        Sobol::unscrambled(21).unwrap(),
+        Sobol::scrambled(21, 7).unwrap(),
+    ] {
+        for start in [0u32, 1, 1023, 1024, 65_535, 4_000_000_001] {
+            let mut state = vec![0u32; 21];
+            let (mut inc, mut direct) = (vec![0.0; 21], vec![0.0; 21]);
+            s.raw(start, &mut state);
+            for i in start..start.saturating_add(3000) {
+                if i > start {
+                    s.advance(i, &mut state);
+                }
+                s.finish(&state, &mut inc);
+                s.point(i, &mut direct);
+                assert_eq!(inc, direct, "index {i} from {start}");
+            }
+        }
+    }
+}
+
 /// The first 2^m points of dims (0, 1) of Sobol form a (0, m, 2)-net: every elementary
 /// interval of area 2^-m holds exactly one point. Owen scrambling preserves this.
 #[test]
