@@ -18,31 +18,25 @@ fn main() {
     let mut m = Metrics::<f64, 3>::new(&model);
     let (s, w) = (Settings::default(), CostWeights::default());
     let mut acc = 0.0;
+    let iterations: usize = std::env::var("ITERATIONS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20000);
     if std::env::var("BASELINE").is_ok() {
-        let mut buf = nalgebra::DMatrix::<f64>::zeros(4, 4);
-        for k in 0..20000 {
+        // FK + CRBA + Jacobian + Cholesky of the dynamics crate, the Λ-alone reference.
+        for k in 0..iterations {
             let t = k as f64 * 1e-4;
             let q = [0.3 + t, -0.7, 0.9 - t, 0.5];
             forward_kinematics(&model, &mut data, &q);
             crba(&model, &mut data);
             jacobian(&model, &mut data, &nalgebra::Vector3::zeros());
-            buf.copy_from(&data.mass_matrix);
-            let c = nalgebra::Cholesky::new(std::mem::replace(
-                &mut buf,
-                nalgebra::DMatrix::zeros(0, 0),
-            ))
-            .unwrap();
-            buf = c.unpack();
-            acc += buf[(3, 3)] + data.jacobian[(0, 0)];
+            cholesky(&mut data).unwrap();
+            acc += data.mass_cholesky[(3, 3)] + data.jacobian[(0, 0)];
         }
         println!("{acc}");
         return;
     }
     let lambda_only = std::env::var("LAMBDA_ONLY").is_ok();
-    let iterations: usize = std::env::var("ITERATIONS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20000);
     for k in 0..iterations {
         let t = k as f64 * 1e-4;
         let q = [0.3 + t, -0.7, 0.9 - t, 0.5];
@@ -52,7 +46,7 @@ fn main() {
             Request::all()
         };
         evaluate(&model, &mut data, &mut m, &s, &w, &q, &[0.0; 4], req);
-        acc += m.cost;
+        acc += m.cost + m.lambda[(0, 0)];
     }
     println!("{acc}");
 }
