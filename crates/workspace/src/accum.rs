@@ -49,17 +49,6 @@ impl Moments {
         self.m2 += a * d * (x - self.mean);
     }
 
-    /// [`Moments::push`] with the new total weight `w_new = self.w + a` and the ratio
-    /// `r = a / w_new` computed by the caller (shared by metrics that saw the same samples:
-    /// the result is bit-for-bit that of `push`).
-    #[inline]
-    pub(crate) fn push_with_ratio(&mut self, a: f64, x: f64, w_new: f64, r: f64) {
-        self.w = w_new;
-        let d = x - self.mean;
-        self.mean += d * r;
-        self.m2 += a * d * (x - self.mean);
-    }
-
     pub(crate) fn merge(&mut self, o: &Moments) {
         if o.w == 0.0 {
             return;

@@ -233,34 +233,59 @@ impl MetricAcc {
         }
     }
 
-    /// Adds sample x with weight a. `shared` holds the running totals (w, w_sq) before this
-    /// sample over every sample of the chunk so far, with their updated values and ratios
-    /// a/w and a²/w_sq: a metric that saw all of them (no non-finite value) reuses the
-    /// ratios instead of dividing, with the same result bit for bit.
+    /// Records the value x of the next positive-weight sample of a chunk (NaN when x is not
+    /// finite); [`MetricAcc::summarize_chunk`] turns the records into statistics.
     #[inline]
-    fn push(&mut self, a: f64, x: f64, squared: bool, shared: &SharedRatio) {
-        if self.mom.w == shared.w {
-            self.mom.push_with_ratio(a, x, shared.w_new, shared.r);
-        } else {
-            self.mom.push(a, x);
-        }
-        if squared {
-            let a2 = a * a;
-            if self.mom_sq.w == shared.w_sq {
-                self.mom_sq
-                    .push_with_ratio(a2, x, shared.w_sq_new, shared.r_sq);
-            } else {
-                self.mom_sq.push(a2, x);
+    fn record(&mut self, x: f64) -> bool {
+        let finite = x.is_finite();
+        self.raw.push(if finite { x } else { f64::NAN });
+        finite
+    }
+
+    /// The chunk's moments, extremes and non-finite counts from its records and their sample
+    /// weights: two passes (weighted mean, then Σ a (x − mean)²), the most accurate way and
+    /// free of per-sample divisions; `squared` also forms the moments with weights a².
+    fn summarize_chunk(&mut self, weights: &[f64], squared: bool) {
+        let (mut w, mut s, mut w2, mut s2) = (0.0, 0.0, 0.0, 0.0);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut n_bad, mut w_bad) = (0u64, 0.0);
+        for (&x, &a) in self.raw.iter().zip(weights) {
+            if x.is_nan() {
+                n_bad += 1;
+                w_bad += a;
+                continue;
+            }
+            w += a;
+            s += a * x;
+            lo = lo.min(x);
+            hi = hi.max(x);
+            if squared {
+                w2 += a * a;
+                s2 += a * a * x;
             }
         }
-        // x is finite here (non-finite values never reach push).
-        if x < self.min {
-            self.min = x;
+        let two_pass = |w: f64, s: f64, power: i32| {
+            if w <= 0.0 {
+                return Moments::default();
+            }
+            let mean = s / w;
+            let m2 = self
+                .raw
+                .iter()
+                .zip(weights)
+                .filter(|(x, _)| !x.is_nan())
+                .map(|(&x, &a)| a.powi(power) * (x - mean) * (x - mean))
+                .sum();
+            Moments { w, mean, m2 }
+        };
+        self.mom = two_pass(w, s, 1);
+        if squared {
+            self.mom_sq = two_pass(w2, s2, 2);
         }
-        if x > self.max {
-            self.max = x;
-        }
-        self.raw.push(x);
+        self.min = lo;
+        self.max = hi;
+        self.n_nonfinite = n_bad;
+        self.w_nonfinite = w_bad;
     }
 
     /// Folds chunk accumulator `o` in; `weights` are the sample weights of `o.raw`.
@@ -274,16 +299,6 @@ impl MetricAcc {
         self.n_nonfinite += o.n_nonfinite;
         self.w_nonfinite += o.w_nonfinite;
     }
-}
-
-/// Running weight totals of a chunk before one sample, and after it with the Welford ratios.
-struct SharedRatio {
-    w: f64,
-    w_new: f64,
-    r: f64,
-    w_sq: f64,
-    w_sq_new: f64,
-    r_sq: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -402,7 +417,6 @@ impl<I: Integrand> Pass<'_, I> {
             state,
             out,
         } = st;
-        let (mut w_run, mut w_sq_run) = (0.0f64, 0.0f64);
         for i in start..end {
             let rho = gen.next_point(i, i == start, state, u);
             for (j, &d) in self.free.iter().enumerate() {
@@ -428,28 +442,14 @@ impl<I: Integrand> Pass<'_, I> {
             acc.n_positive += 1;
             acc.weight.add(a);
             acc.weights.push(a);
-            let (w_new, w_sq_new) = (w_run + a, w_sq_run + a * a);
-            let shared = SharedRatio {
-                w: w_run,
-                w_new,
-                r: a / w_new,
-                w_sq: w_sq_run,
-                w_sq_new,
-                r_sq: (a * a) / w_sq_new,
-            };
-            (w_run, w_sq_run) = (w_new, w_sq_new);
             let mut any_nonfinite = false;
             for (ma, &x) in acc.metrics.iter_mut().zip(out.iter()) {
-                if x.is_finite() {
-                    ma.push(a, x, self.need_sq, &shared);
-                } else {
-                    ma.raw.push(f64::NAN);
-                    ma.n_nonfinite += 1;
-                    ma.w_nonfinite += a;
-                    any_nonfinite = true;
-                }
+                any_nonfinite |= !ma.record(x);
             }
             acc.n_nonfinite += u64::from(any_nonfinite);
+        }
+        for ma in &mut acc.metrics {
+            ma.summarize_chunk(&acc.weights, self.need_sq);
         }
         if let Some(p) = self.opts.progress {
             let d = self.done.fetch_add(end - start, Ordering::Relaxed) + (end - start);
