@@ -217,21 +217,21 @@ impl Sobol {
         self.dirs.len()
     }
 
+    /// Coordinate `j` of point `index`, scrambled if the sequence is.
+    #[inline]
+    fn coordinate(&self, j: usize, index: u32) -> u32 {
+        let x = raw_coordinate(&self.dirs[j], index);
+        match &self.scramble {
+            Some(sc) => owen_scramble(x, sc[j]),
+            None => x,
+        }
+    }
+
     /// The 32-bit integer coordinates of point `index` (length [`Sobol::dims`]).
     #[inline]
     pub fn point_u32(&self, index: u32, out: &mut [u32]) {
-        for (j, (v, o)) in self.dirs.iter().zip(out.iter_mut()).enumerate() {
-            let mut x = 0u32;
-            let mut i = index;
-            while i != 0 {
-                let k = i.trailing_zeros();
-                x ^= v[k as usize];
-                i &= i - 1;
-            }
-            if let Some(sc) = &self.scramble {
-                x = owen_scramble(x, sc[j]);
-            }
-            *o = x;
+        for (j, o) in out.iter_mut().enumerate().take(self.dims()) {
+            *o = self.coordinate(j, index);
         }
     }
 
@@ -240,14 +240,7 @@ impl Sobol {
     #[inline]
     pub fn raw(&self, index: u32, state: &mut [u32]) {
         for (v, o) in self.dirs.iter().zip(state.iter_mut()) {
-            let mut x = 0u32;
-            let mut i = index;
-            while i != 0 {
-                let k = i.trailing_zeros();
-                x ^= v[k as usize];
-                i &= i - 1;
-            }
-            *o = x;
+            *o = raw_coordinate(v, index);
         }
     }
 
@@ -270,27 +263,36 @@ impl Sobol {
                 Some(sc) => owen_scramble(x, sc[j]),
                 None => x,
             };
-            *o = (f64::from(x) + 0.5) * (1.0 / 4_294_967_296.0);
+            *o = to_unit(x);
         }
     }
 
     /// Point `index` in `(0, 1)^dims`.
     #[inline]
     pub fn point(&self, index: u32, out: &mut [f64]) {
-        for (j, (v, o)) in self.dirs.iter().zip(out.iter_mut()).enumerate() {
-            let mut x = 0u32;
-            let mut i = index;
-            while i != 0 {
-                let k = i.trailing_zeros();
-                x ^= v[k as usize];
-                i &= i - 1;
-            }
-            if let Some(sc) = &self.scramble {
-                x = owen_scramble(x, sc[j]);
-            }
-            *o = (f64::from(x) + 0.5) * (1.0 / 4_294_967_296.0);
+        for (j, o) in out.iter_mut().enumerate().take(self.dims()) {
+            *o = to_unit(self.coordinate(j, index));
         }
     }
+}
+
+/// Coordinate of point `index` for direction numbers `v`: the XOR of `v[k]` over the set bits
+/// k of the index.
+#[inline]
+fn raw_coordinate(v: &[u32; 32], index: u32) -> u32 {
+    let mut x = 0u32;
+    let mut i = index;
+    while i != 0 {
+        x ^= v[i.trailing_zeros() as usize];
+        i &= i - 1;
+    }
+    x
+}
+
+/// `(x + 1/2)/2³²`, in (0, 1).
+#[inline]
+fn to_unit(x: u32) -> f64 {
+    (f64::from(x) + 0.5) * (1.0 / 4_294_967_296.0)
 }
 
 /// Hash-based approximation of a nested uniform (Owen) scramble of the bits of `x`: in the
