@@ -370,7 +370,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
         }
     }
     // Conditioning of WJ: exact singular values when asked for or when the cheap bound
-    // det/trᵐ cannot certify σ_min/σ_max ≥ the threshold.
+    // 1/(tr G · tr G⁻¹) cannot certify σ_min/σ_max ≥ the threshold (linalg).
     let mut wjjw = out
         .jrows
         .iter()
