@@ -307,6 +307,22 @@ fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) ->
     symmetric_eigenvalues(&gram).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() })
 }
 
+/// Singular values (ascending) of W E N for the torque bounds N (E0 or Ev, as `et_n` = (W E N)ᵀ):
+/// a joint with N_i = 0 contributes a zero column, so with k joints left the matrix has rank
+/// ≤ k and its M − k smallest singular values are exactly 0. They are set so, since the Gram
+/// route would return rounding noise of order √ε σ_max (a finite κ of ~1e8 instead of ∞).
+fn saturated_singular_values<T: Scalar, const M: usize>(
+    et_n: &OMatrix<T, Dyn, Const<M>>,
+    bounds: &DVector<T>,
+) -> SVector<T, M> {
+    let mut sigma = singular_values(et_n);
+    let active = bounds.iter().filter(|&&b| b > T::zero()).count();
+    for s in sigma.iter_mut().take(M.saturating_sub(active)) {
+        *s = T::zero();
+    }
+    sigma
+}
+
 /// The gravity torque of joint i that N0 and Nv subtract: ḡ_i (the paper's) or g_i.
 #[inline]
 fn gravity_torque<T: Scalar, const M: usize>(
@@ -513,7 +529,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
                 out.e0t[(i, a)] = out.et[(i, a)] * w_row(out.rows[a], length) * out.n0[i];
             }
         }
-        out.sigma_e0 = singular_values(&out.e0t);
+        out.sigma_e0 = saturated_singular_values(&out.e0t, &out.n0);
         let (ne, ke) = norm_and_kappa(&out.sigma_e0, settings.norm);
         out.norm_e0 = ne;
         out.kappa_e0 = ke;
@@ -682,7 +698,7 @@ fn velocity_bounds<T: Scalar, const M: usize>(
             out.evt[(i, c)] = out.et[(i, c)] * w_row(out.rows[c], length) * out.nv[i];
         }
     }
-    out.sigma_ev = singular_values(&out.evt);
+    out.sigma_ev = saturated_singular_values(&out.evt, &out.nv);
     let (ne, ke) = norm_and_kappa(&out.sigma_ev, settings.norm);
     out.norm_ev = ne;
     out.kappa_ev = ke;

@@ -666,3 +666,26 @@ proptest! {
         }
     }
 }
+
+/// With two of the four joints saturated at full speed (Nv_i = 0), Ev (3×4) has rank 2: its
+/// smallest singular value is exactly 0 and κ(Ev) = ∞, not the rounding noise the Gram
+/// route leaves (~√ε σ_max, κ ~ 1e8); the other singular values stay those of the two
+/// active columns.
+#[test]
+fn saturated_joints_make_ev_exactly_rank_deficient() {
+    let model = artisan();
+    let q = [0.0, -0.7, 0.9, 0.5];
+    let m = eval::<3>(&model, &q, &[0.0; 4], &Settings::default());
+    let active: Vec<usize> = (0..4).filter(|&i| m.nv[i] > 0.0).collect();
+    assert_eq!(active.len(), 2, "Nv = {}", m.nv);
+    assert!(m.flags.torque_saturated_at_speed);
+    assert_eq!(m.sigma_ev[0], 0.0);
+    assert!(m.kappa_ev.is_infinite() && m.cost_terms[2].is_infinite());
+    // The nonzero singular values are those of the 3×2 matrix of the active columns.
+    let cols = DMatrix::from_fn(3, 2, |a, c| m.evt[(active[c], a)]);
+    let sv = cols.singular_values();
+    let (hi, lo) = (sv.max(), sv.min());
+    assert!((m.sigma_ev[2] - hi).abs() <= 1e-12 * hi);
+    assert!((m.sigma_ev[1] - lo).abs() <= 1e-9 * hi);
+    assert!((m.norm_ev - hi).abs() <= 1e-12 * hi);
+}
