@@ -202,6 +202,9 @@ impl Stats {
     }
 }
 
+/// Interleaved partial sums of [`MetricAcc::summarize_chunk`].
+const LANES: usize = 4;
+
 #[derive(Debug, Clone)]
 struct MetricAcc {
     mom: Moments,
@@ -244,48 +247,59 @@ impl MetricAcc {
 
     /// The chunk's moments, extremes and non-finite counts from its records and their sample
     /// weights: two passes (weighted mean, then Σ a (x − mean)²), the most accurate way and
-    /// free of per-sample divisions; `squared` also forms the moments with weights a².
+    /// free of per-sample divisions; `squared` also forms the moments with weights a². Sums
+    /// run in [`LANES`] interleaved partial sums (a fixed order, so still deterministic) to
+    /// break the floating-point dependency chain.
     fn summarize_chunk(&mut self, weights: &[f64], squared: bool) {
-        let (mut w, mut s, mut w2, mut s2) = (0.0, 0.0, 0.0, 0.0);
+        let n = self.raw.len().min(weights.len());
+        let (raw, weights) = (&self.raw[..n], &weights[..n]);
+        // Per lane: [w, s, w², s², w of non-finite values].
+        let mut acc = [[0.0f64; 5]; LANES];
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (mut n_bad, mut w_bad) = (0u64, 0.0);
-        for (&x, &a) in self.raw.iter().zip(weights) {
+        let mut n_bad = 0u64;
+        for (k, (&x, &a)) in raw.iter().zip(weights).enumerate() {
+            let lane = &mut acc[k % LANES];
             if x.is_nan() {
                 n_bad += 1;
-                w_bad += a;
+                lane[4] += a;
                 continue;
             }
-            w += a;
-            s += a * x;
+            lane[0] += a;
+            lane[1] += a * x;
             lo = lo.min(x);
             hi = hi.max(x);
             if squared {
-                w2 += a * a;
-                s2 += a * a * x;
+                lane[2] += a * a;
+                lane[3] += a * a * x;
             }
         }
-        let two_pass = |w: f64, s: f64, power: i32| {
+        let total = |j: usize| acc.iter().fold(0.0, |t, lane| t + lane[j]);
+        let two_pass = |w: f64, s: f64, squared_weights: bool| {
             if w <= 0.0 {
                 return Moments::default();
             }
             let mean = s / w;
-            let m2 = self
-                .raw
-                .iter()
-                .zip(weights)
-                .filter(|(x, _)| !x.is_nan())
-                .map(|(&x, &a)| a.powi(power) * (x - mean) * (x - mean))
-                .sum();
-            Moments { w, mean, m2 }
+            let mut m2 = [0.0f64; LANES];
+            for (k, (&x, &a)) in raw.iter().zip(weights).enumerate() {
+                if !x.is_nan() {
+                    let aw = if squared_weights { a * a } else { a };
+                    m2[k % LANES] += aw * (x - mean) * (x - mean);
+                }
+            }
+            Moments {
+                w,
+                mean,
+                m2: m2.iter().sum(),
+            }
         };
-        self.mom = two_pass(w, s, 1);
+        self.mom = two_pass(total(0), total(1), false);
         if squared {
-            self.mom_sq = two_pass(w2, s2, 2);
+            self.mom_sq = two_pass(total(2), total(3), true);
         }
         self.min = lo;
         self.max = hi;
         self.n_nonfinite = n_bad;
-        self.w_nonfinite = w_bad;
+        self.w_nonfinite = total(4);
     }
 
     /// Folds chunk accumulator `o` in; `weights` are the sample weights of `o.raw`.

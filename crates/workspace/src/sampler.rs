@@ -137,7 +137,8 @@ pub fn replicate_seed(seed: u64, k: u64) -> u64 {
 #[derive(Debug, Clone)]
 pub struct Sobol {
     dirs: Vec<[u32; 32]>,
-    /// `prefix[d][k] = v[0] ^ … ^ v[k]`: going from index i − 1 to i flips bits 0..=ctz(i).
+    /// `prefix[d][k] = reverse(v[0] ^ … ^ v[k])`: going from index i − 1 to i flips bits
+    /// 0..=ctz(i). Kept bit-reversed, the domain of the scramble.
     prefix: Vec<[u32; 32]>,
     scramble: Option<Vec<u32>>,
 }
@@ -187,7 +188,7 @@ impl Sobol {
                 for k in 1..32 {
                     p[k] ^= p[k - 1];
                 }
-                p
+                p.map(u32::reverse_bits)
             })
             .collect();
         Ok(Self {
@@ -235,17 +236,17 @@ impl Sobol {
         }
     }
 
-    /// The unscrambled integer coordinates of point `index`, the state that
-    /// [`Sobol::advance`] steps on.
+    /// The state of point `index` that [`Sobol::advance`] steps on and [`Sobol::finish`]
+    /// turns into the point: its unscrambled integer coordinates, bit-reversed.
     #[inline]
     pub fn raw(&self, index: u32, state: &mut [u32]) {
         for (v, o) in self.dirs.iter().zip(state.iter_mut()) {
-            *o = raw_coordinate(v, index);
+            *o = raw_coordinate(v, index).reverse_bits();
         }
     }
 
-    /// Steps `state` from the raw coordinates of point `index − 1` to those of point `index`
-    /// (`index ≥ 1`): one XOR per dimension, exactly [`Sobol::raw`]`(index)`.
+    /// Steps `state` from point `index − 1` to point `index` (`index ≥ 1`): one XOR per
+    /// dimension, exactly [`Sobol::raw`]`(index)`.
     #[inline]
     pub fn advance(&self, index: u32, state: &mut [u32]) {
         let k = index.trailing_zeros() as usize;
@@ -254,16 +255,16 @@ impl Sobol {
         }
     }
 
-    /// The point in `(0, 1)^dims` of raw coordinates `state`: scrambled, then
-    /// `(x + 1/2)/2³²`. `raw` then `finish` is [`Sobol::point`].
+    /// The point in `(0, 1)^dims` of `state`: scrambled, then `(x + 1/2)/2³²`. `raw` then
+    /// `finish` is [`Sobol::point`].
     #[inline]
     pub fn finish(&self, state: &[u32], out: &mut [f64]) {
-        for (j, (&x, o)) in state.iter().zip(out.iter_mut()).enumerate() {
-            let x = match &self.scramble {
-                Some(sc) => owen_scramble(x, sc[j]),
-                None => x,
+        for (j, (&r, o)) in state.iter().zip(out.iter_mut()).enumerate() {
+            let r = match &self.scramble {
+                Some(sc) => owen_scramble_reversed(r, sc[j]),
+                None => r,
             };
-            *o = to_unit(x);
+            *o = to_unit(r.reverse_bits());
         }
     }
 
@@ -300,13 +301,18 @@ fn to_unit(x: u32) -> f64 {
 /// the more significant digits of `x` (Burley 2020, hash of Vegdahl 2021).
 #[inline]
 fn owen_scramble(x: u32, seed: u32) -> u32 {
-    let mut n = x.reverse_bits();
+    owen_scramble_reversed(x.reverse_bits(), seed).reverse_bits()
+}
+
+/// [`owen_scramble`] in the bit-reversed domain: takes and returns reversed words.
+#[inline]
+fn owen_scramble_reversed(mut n: u32, seed: u32) -> u32 {
     n ^= n.wrapping_mul(0x3d20_adea);
     n = n.wrapping_add(seed);
     n = n.wrapping_mul((seed >> 16) | 1);
     n ^= n.wrapping_mul(0x0552_6c56);
     n ^= n.wrapping_mul(0x53a2_2864);
-    n.reverse_bits()
+    n
 }
 
 /// Gauss-Legendre nodes (ascending, in `[-1, 1]`) and weights (summing to 2) of order `n`,
