@@ -413,7 +413,8 @@ pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SM
         }
         inv
     };
-    inv.iter().all(|x| x.is_finite()).then_some(inv)
+    // For a positive-definite result |A⁻¹_ij| ≤ √(A⁻¹_ii A⁻¹_jj): finite diagonals suffice.
+    (0..M).all(|k| inv[(k, k)].is_finite()).then_some(inv)
 }
 
 /// X = L⁻¹ (unit lower triangular) and 1/D for the factorization A = L D Lᵀ of a symmetric

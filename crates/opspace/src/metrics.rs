@@ -391,9 +391,11 @@ pub fn evaluate<T: Scalar, const M: usize>(
         .jrows
         .iter()
         .fold(SMatrix::<T, M, M>::zeros(), |g, r| g + r * r.transpose());
-    for a in 0..M {
-        for c in 0..M {
-            wjjw[(a, c)] *= w_row(out.rows[a], length) * w_row(out.rows[c], length);
+    if out.rows.iter().any(|&r| r >= 3) {
+        for a in 0..M {
+            for c in 0..M {
+                wjjw[(a, c)] *= w_row(out.rows[a], length) * w_row(out.rows[c], length);
+            }
         }
     }
     let ratio: T = lit(settings.singular_ratio);
