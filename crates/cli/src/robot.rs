@@ -11,7 +11,7 @@ pub struct RobotArgs {
     /// The robot's URDF file.
     pub robot: PathBuf,
     /// Actuator file (TOML, one table per joint). Default: `actuators.toml` beside the URDF if
-    /// it exists, else peak torque and speed from the URDF's <limit>, rotor inertia 0.
+    /// it exists, else peak torque and speed from the URDF's `<limit>`, rotor inertia 0.
     #[arg(long, value_name = "FILE")]
     pub actuators: Option<PathBuf>,
     /// Ignore an `actuators.toml` beside the URDF.
