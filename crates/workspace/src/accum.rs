@@ -190,16 +190,30 @@ impl Sketch {
     /// Adds the values `xs` with weights `ws` in order, skipping NaN; the same as
     /// [`Sketch::add`] one by one, with a fast path for a positive value whose bucket exists.
     pub(crate) fn add_all(&mut self, xs: &[f64], ws: &[f64]) {
-        for (&x, &a) in xs.iter().zip(ws) {
-            if x >= f64::MIN_POSITIVE {
-                let k = self.index(x).wrapping_sub(self.pos.offset) as u32 as usize;
-                if let Some(b) = self.pos.bins.get_mut(k) {
-                    *b += a;
-                    continue;
+        let n = xs.len().min(ws.len());
+        let mut i = 0;
+        while i < n {
+            // Fast path with the store's state in locals (a store through `bins` could
+            // otherwise alias the fields and force reloads).
+            let (k, offset) = (self.k, self.pos.offset);
+            let bins = &mut self.pos.bins[..];
+            while i < n {
+                let x = xs[i];
+                if x >= f64::MIN_POSITIVE {
+                    let idx = ((x.to_bits() >> (52 - k)) as i64 - (1023i64 << k)) as i32;
+                    if let Some(b) = bins.get_mut(idx.wrapping_sub(offset) as u32 as usize) {
+                        *b += ws[i];
+                        i += 1;
+                        continue;
+                    }
                 }
+                break;
             }
-            if !x.is_nan() {
-                self.add(x, a);
+            if i < n {
+                if !xs[i].is_nan() {
+                    self.add(xs[i], ws[i]);
+                }
+                i += 1;
             }
         }
     }

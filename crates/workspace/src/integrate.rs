@@ -10,7 +10,7 @@ use crate::domain::{Domain, DroppedDim};
 use crate::error::{Error, Result};
 use crate::integrand::Integrand;
 use crate::sampler::{PointGen, Sampler};
-use crate::weight::Weight;
+use crate::weight::{PreparedWeight, Weight};
 
 /// Default number of samples per chunk (the unit of work, of reduction and of the
 /// cancellation / progress checks).
@@ -205,6 +205,37 @@ impl Stats {
 /// Interleaved partial sums of [`MetricAcc::summarize_chunk`].
 const LANES: usize = 4;
 
+/// Per-lane sums of a chunk's records: weight, Σ a x, the same with weights a², and the
+/// weight of non-finite records (NaN), which contribute nothing else (branch-free).
+#[derive(Default)]
+struct LaneSums {
+    w: [f64; LANES],
+    s: [f64; LANES],
+    w2: [f64; LANES],
+    s2: [f64; LANES],
+    bad: [f64; LANES],
+}
+
+impl LaneSums {
+    #[inline(always)]
+    fn add(&mut self, l: usize, x: f64, a: f64, squared: bool) {
+        let ok = !x.is_nan();
+        let (aa, xx) = if ok { (a, x) } else { (0.0, 0.0) };
+        self.w[l] += aa;
+        self.s[l] += aa * xx;
+        self.bad[l] += a - aa;
+        if squared {
+            self.w2[l] += aa * aa;
+            self.s2[l] += aa * aa * xx;
+        }
+    }
+}
+
+/// The lanes summed in a fixed order.
+fn lane_total(v: &[f64; LANES]) -> f64 {
+    (v[0] + v[1]) + (v[2] + v[3])
+}
+
 #[derive(Debug, Clone)]
 struct MetricAcc {
     mom: Moments,
@@ -253,53 +284,74 @@ impl MetricAcc {
     fn summarize_chunk(&mut self, weights: &[f64], squared: bool) {
         let n = self.raw.len().min(weights.len());
         let (raw, weights) = (&self.raw[..n], &weights[..n]);
-        // Per lane: [w, s, w², s², w of non-finite values].
-        let mut acc = [[0.0f64; 5]; LANES];
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut n_bad = 0u64;
-        for (k, (&x, &a)) in raw.iter().zip(weights).enumerate() {
-            let lane = &mut acc[k % LANES];
-            if x.is_nan() {
-                n_bad += 1;
-                lane[4] += a;
-                continue;
-            }
-            lane[0] += a;
-            lane[1] += a * x;
-            lo = lo.min(x);
-            hi = hi.max(x);
-            if squared {
-                lane[2] += a * a;
-                lane[3] += a * a * x;
+        let split = n / LANES * LANES;
+        let mut sums = LaneSums::default();
+        for (xs, ws) in raw[..split]
+            .chunks_exact(LANES)
+            .zip(weights[..split].chunks_exact(LANES))
+        {
+            for l in 0..LANES {
+                sums.add(l, xs[l], ws[l], squared);
             }
         }
-        let total = |j: usize| acc.iter().fold(0.0, |t, lane| t + lane[j]);
+        for (l, (&x, &a)) in raw[split..].iter().zip(&weights[split..]).enumerate() {
+            sums.add(l, x, a, squared);
+        }
+        // Extremes in lanes too; a comparison with NaN is false, so NaN records are skipped.
+        let (mut lo, mut hi) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES]);
+        for xs in raw[..split].chunks_exact(LANES) {
+            for l in 0..LANES {
+                lo[l] = if xs[l] < lo[l] { xs[l] } else { lo[l] };
+                hi[l] = if xs[l] > hi[l] { xs[l] } else { hi[l] };
+            }
+        }
+        for (l, &x) in raw[split..].iter().enumerate() {
+            lo[l] = if x < lo[l] { x } else { lo[l] };
+            hi[l] = if x > hi[l] { x } else { hi[l] };
+        }
+        let lo = lo
+            .iter()
+            .fold(f64::INFINITY, |m, &v| if v < m { v } else { m });
+        let hi = hi
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, &v| if v > m { v } else { m });
+        let n_bad = raw.iter().filter(|x| x.is_nan()).count() as u64;
         let two_pass = |w: f64, s: f64, squared_weights: bool| {
             if w <= 0.0 {
                 return Moments::default();
             }
             let mean = s / w;
+            let term = |x: f64, a: f64| {
+                let d = if x.is_nan() { 0.0 } else { x - mean };
+                let aw = if squared_weights { a * a } else { a };
+                aw * d * d
+            };
             let mut m2 = [0.0f64; LANES];
-            for (k, (&x, &a)) in raw.iter().zip(weights).enumerate() {
-                if !x.is_nan() {
-                    let aw = if squared_weights { a * a } else { a };
-                    m2[k % LANES] += aw * (x - mean) * (x - mean);
+            for (xs, ws) in raw[..split]
+                .chunks_exact(LANES)
+                .zip(weights[..split].chunks_exact(LANES))
+            {
+                for l in 0..LANES {
+                    m2[l] += term(xs[l], ws[l]);
                 }
+            }
+            for (l, (&x, &a)) in raw[split..].iter().zip(&weights[split..]).enumerate() {
+                m2[l] += term(x, a);
             }
             Moments {
                 w,
                 mean,
-                m2: m2.iter().sum(),
+                m2: lane_total(&m2),
             }
         };
-        self.mom = two_pass(total(0), total(1), false);
+        self.mom = two_pass(lane_total(&sums.w), lane_total(&sums.s), false);
         if squared {
-            self.mom_sq = two_pass(total(2), total(3), true);
+            self.mom_sq = two_pass(lane_total(&sums.w2), lane_total(&sums.s2), true);
         }
         self.min = lo;
         self.max = hi;
         self.n_nonfinite = n_bad;
-        self.w_nonfinite = total(4);
+        self.w_nonfinite = lane_total(&sums.bad);
     }
 
     /// Folds chunk accumulator `o` in; `weights` are the sample weights of `o.raw`.
@@ -375,7 +427,8 @@ struct Worker<S> {
 /// Everything one pass (one point set, possibly several replicates) needs.
 struct Pass<'p, I> {
     domain: &'p Domain,
-    weight: &'p Weight,
+    /// The weight with its per-dimension constants (validated before).
+    prepared: PreparedWeight<'p>,
     integrand: &'p I,
     opts: &'p Options<'p>,
     gens: Vec<PointGen>,
@@ -439,7 +492,7 @@ impl<I: Integrand> Pass<'_, I> {
             out.fill(f64::NAN);
             let info = self.integrand.eval(q, scratch, out);
             acc.n += 1;
-            let w = self.weight.eval(self.domain, q, &info);
+            let w = self.prepared.eval(q, &info);
             if w == 0.0 {
                 acc.n_zero += 1;
                 continue;
@@ -627,7 +680,7 @@ fn integrate_in_pool<I: Integrand>(
     let make_pass = |s: &Sampler, k: usize, n: u64| -> Result<Pass<'_, I>> {
         Ok(Pass {
             domain,
-            weight,
+            prepared: weight.prepare(domain),
             integrand,
             opts,
             gens: (0..k as u64)

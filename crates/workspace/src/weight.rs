@@ -178,8 +178,7 @@ impl Weight {
                 continue;
             }
             let d = (q[i] - lower[i]).min(upper[i] - q[i]);
-            let delta = fraction * (upper[i] - lower[i]);
-            w *= smoothstep(d / delta);
+            w *= smoothstep(d * (1.0 / (fraction * (upper[i] - lower[i]))));
             if w == 0.0 {
                 return 0.0;
             }
@@ -198,12 +197,18 @@ impl Weight {
     /// (call [`Weight::validate`] first; [`crate::integrate`] does).
     #[inline]
     pub fn eval(&self, domain: &Domain, q: &[f64], info: &SampleInfo) -> f64 {
-        let mut w = self.limit_factor(domain, q);
+        let w = self.limit_factor(domain, q);
         if w == 0.0 {
             return 0.0;
         }
+        self.finish(w, info)
+    }
+
+    /// The conditioning and task-space factors on top of the joint-limit factor `w`.
+    #[inline]
+    fn finish(&self, mut w: f64, info: &SampleInfo) -> f64 {
         if let Some(b) = self.conditioning {
-            w *= smoothstep((info.conditioning - b.r_lo) / (b.r_hi - b.r_lo));
+            w *= smoothstep((info.conditioning - b.r_lo) * (1.0 / (b.r_hi - b.r_lo)));
             if w == 0.0 {
                 return 0.0;
             }
@@ -216,5 +221,92 @@ impl Weight {
             w *= e;
         }
         w
+    }
+
+    /// This weight with the per-dimension constants of `domain` computed once, for
+    /// evaluating it at many points ([`PreparedWeight::eval`] equals [`Weight::eval`] bit
+    /// for bit). `self` must be valid for `domain` ([`Weight::validate`]).
+    pub(crate) fn prepare<'w>(&'w self, domain: &Domain) -> PreparedWeight<'w> {
+        let (lower, upper) = (domain.lower(), domain.upper());
+        let dims = (0..lower.len())
+            .filter_map(|i| {
+                let fraction = match &self.limit_margin {
+                    LimitMargin::Off => return None,
+                    LimitMargin::Fraction(f) => *f,
+                    LimitMargin::PerDim(v) => v[i],
+                };
+                (fraction != 0.0 && domain.fixed_value(i).is_none()).then(|| {
+                    (
+                        i,
+                        lower[i],
+                        upper[i],
+                        1.0 / (fraction * (upper[i] - lower[i])),
+                    )
+                })
+            })
+            .collect();
+        PreparedWeight { weight: self, dims }
+    }
+}
+
+/// A [`Weight`] prepared for one domain: (dimension, lower, upper, 1/δ) of each dimension
+/// with a joint-limit band.
+pub(crate) struct PreparedWeight<'w> {
+    weight: &'w Weight,
+    dims: Vec<(usize, f64, f64, f64)>,
+}
+
+impl PreparedWeight<'_> {
+    /// [`Weight::eval`] at `q`.
+    #[inline]
+    pub(crate) fn eval(&self, q: &[f64], info: &SampleInfo) -> f64 {
+        let mut w = 1.0;
+        for &(i, lo, hi, inv_delta) in &self.dims {
+            let d = (q[i] - lo).min(hi - q[i]);
+            w *= smoothstep(d * inv_delta);
+            if w == 0.0 {
+                return 0.0;
+            }
+        }
+        self.weight.finish(w, info)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The prepared weight the integrator uses equals `Weight::eval` bit for bit, with
+        /// per-dimension margins, a zero margin, a fixed dimension and the conditioning band.
+        #[test]
+        fn prepared_weight_equals_eval(
+            u in proptest::collection::vec(0.0f64..1.0, 4),
+            r in 0.0f64..0.2,
+            extra in 0.0f64..1.0,
+        ) {
+            let domain = Domain::new(vec![-1.0, 0.0, -3.0, 2.0], vec![1.0, 0.5, 3.0, 2.5])
+                .unwrap()
+                .fix(3, 2.2)
+                .unwrap();
+            let q: Vec<f64> = (0..4)
+                .map(|i| domain.lower()[i] + u[i] * (domain.upper()[i] - domain.lower()[i]))
+                .collect();
+            let info = SampleInfo { conditioning: r, extra_weight: extra, valid: true };
+            for w in [
+                Weight::default(),
+                Weight::uniform(),
+                Weight {
+                    limit_margin: LimitMargin::PerDim(vec![0.1, 0.0, 0.5, 0.2]),
+                    ..Weight::default()
+                }
+                .with_task_space(true),
+            ] {
+                let direct = w.eval(&domain, &q, &info);
+                let prepared = w.prepare(&domain).eval(&q, &info);
+                prop_assert_eq!(direct.to_bits(), prepared.to_bits());
+            }
+        }
     }
 }
