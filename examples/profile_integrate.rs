@@ -1,17 +1,26 @@
 //! The integrator on one thread (MODE=integrate) or the kernel alone over the same number of
-//! points (MODE=kernel), for instruction counts with callgrind.
+//! points (MODE=kernel), for instruction counts with callgrind; MODE=trivial, the integrator
+//! with an integrand that costs nothing; MODE=compare, in-process timing of both (minima of
+//! REPS alternating runs). ROBOT=puma for the PUMA 560 with its wrist locked.
 use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_workspace::{integrate, replicate_seed, Options, Sampler, Sobol, Weight};
 
 fn main() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/artisan4/");
-    let model = RobotDescription::from_file(format!("{root}artisan4.urdf"))
+    // ROBOT=puma: the PUMA 560 with its wrist locked (as in benches/workspace.rs).
+    let puma = std::env::var("ROBOT").as_deref() == Ok("puma");
+    let (dir, urdf, tip, locks) = if puma {
+        ("puma560", "puma560.urdf", "link6", vec!["joint4", "joint5", "joint6"])
+    } else {
+        ("artisan4", "artisan4.urdf", "wrist", vec![])
+    };
+    let root = format!("{}/robots/{dir}/", env!("CARGO_MANIFEST_DIR"));
+    let model = RobotDescription::from_file(format!("{root}{urdf}"))
         .unwrap()
         .build_model(&ChainOptions {
-            tip: Some("wrist".into()),
-            locks: vec![],
+            tip: Some(tip.into()),
+            locks: locks.iter().map(|j| (j.to_string(), 0.0)).collect(),
             actuators: Some(ActuatorTable::from_file(format!("{root}actuators.toml")).unwrap()),
         })
         .unwrap();
@@ -28,6 +37,7 @@ fn main() {
         let mut q = vec![0.0; model.nq()];
         let mut data = Data::new(&model);
         let mut m = Metrics::<f64, 3>::new(&model);
+        let qd = vec![0.0; model.nq()];
         let mut acc = 0.0;
         for i in 0..n as u32 {
             sobol.point(i, &mut u);
@@ -41,12 +51,69 @@ fn main() {
                 &s,
                 &w,
                 &q,
-                &[0.0; 4],
+                &qd,
                 robot_request(),
             );
             acc += m.cost;
         }
         println!("{acc}");
+    } else if std::env::var("MODE").as_deref() == Ok("compare") {
+        // In-process timing, as benches/workspace.rs: the kernel over precomputed points (the
+        // integrator's side then includes generating them) against `integrate` on one
+        // thread, alternated REPS times; the minima and their ratio.
+        let reps: usize = std::env::var("REPS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(10);
+        let free = domain.free_dims();
+        let sobol = Sobol::scrambled(free.len(), replicate_seed(0, 0)).unwrap();
+        let mut u = vec![0.0; free.len()];
+        let mut q = domain.lower().to_vec();
+        for d in domain.dropped() {
+            q[d.index] = d.value;
+        }
+        let points: Vec<Vec<f64>> = (0..n as u32)
+            .map(|i| {
+                sobol.point(i, &mut u);
+                for (j, &d) in free.iter().enumerate() {
+                    q[d] = domain.lower()[d] + (domain.upper()[d] - domain.lower()[d]) * u[j];
+                }
+                q.clone()
+            })
+            .collect();
+        let mut data = Data::new(&model);
+        let mut m = Metrics::<f64, 3>::new(&model);
+        let qd = vec![0.0; model.nq()];
+        let f = RobotIntegrand::<3>::new(&model, s.clone(), w);
+        let opts = Options {
+            threads: Some(1),
+            chunk_size: std::env::var("CHUNK")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(artisan_workspace::DEFAULT_CHUNK_SIZE),
+            ..Options::default()
+        };
+        let (mut best_k, mut best_i) = (f64::INFINITY, f64::INFINITY);
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            let t = std::time::Instant::now();
+            for q in &points {
+                evaluate(&model, &mut data, &mut m, &s, &w, q, &qd, robot_request());
+                acc += m.cost;
+            }
+            best_k = best_k.min(t.elapsed().as_secs_f64());
+            let t = std::time::Instant::now();
+            let st =
+                integrate(&domain, &Weight::default(), &Sampler::sobol(n), &f, &opts).unwrap();
+            best_i = best_i.min(t.elapsed().as_secs_f64());
+            acc += st.total_weight;
+        }
+        println!(
+            "kernel {:.3} ms, integrate {:.3} ms, overhead {:.1} % ({acc:e})",
+            best_k * 1e3,
+            best_i * 1e3,
+            (best_i / best_k - 1.0) * 100.0
+        );
     } else if std::env::var("MODE").as_deref() == Ok("trivial") {
         // The integrator's own cost: 16 metrics that cost nothing, a realistic conditioning.
         let f = artisan_workspace::FnIntegrand::new(
