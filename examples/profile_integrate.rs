@@ -11,7 +11,12 @@ fn main() {
     // ROBOT=puma: the PUMA 560 with its wrist locked (as in benches/workspace.rs).
     let puma = std::env::var("ROBOT").as_deref() == Ok("puma");
     let (dir, urdf, tip, locks) = if puma {
-        ("puma560", "puma560.urdf", "link6", vec!["joint4", "joint5", "joint6"])
+        (
+            "puma560",
+            "puma560.urdf",
+            "link6",
+            vec!["joint4", "joint5", "joint6"],
+        )
     } else {
         ("artisan4", "artisan4.urdf", "wrist", vec![])
     };
@@ -44,16 +49,7 @@ fn main() {
             for (j, &d) in free.iter().enumerate() {
                 q[d] = domain.lower()[d] + (domain.upper()[d] - domain.lower()[d]) * u[j];
             }
-            evaluate(
-                &model,
-                &mut data,
-                &mut m,
-                &s,
-                &w,
-                &q,
-                &qd,
-                robot_request(),
-            );
+            evaluate(&model, &mut data, &mut m, &s, &w, &q, &qd, robot_request());
             acc += m.cost;
         }
         println!("{acc}");
@@ -103,8 +99,7 @@ fn main() {
             }
             best_k = best_k.min(t.elapsed().as_secs_f64());
             let t = std::time::Instant::now();
-            let st =
-                integrate(&domain, &Weight::default(), &Sampler::sobol(n), &f, &opts).unwrap();
+            let st = integrate(&domain, &Weight::default(), &Sampler::sobol(n), &f, &opts).unwrap();
             best_i = best_i.min(t.elapsed().as_secs_f64());
             acc += st.total_weight;
         }
