@@ -4,9 +4,9 @@
 use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
-use artisan_workspace::{integrate, replicate_seed, Options, Sampler, Sobol, Weight};
+use artisan_workspace::{integrate, Options, Sampler, Weight};
 mod common;
-use common::load;
+use common::{load, sobol_points};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 
@@ -36,23 +36,8 @@ fn bench_arm(c: &mut Criterion, label: &str, model: &Model, settings: Settings) 
             })
         });
     }
-    // The kernel alone over the very points the integrator uses (replicate 0 of seed 0).
-    let free = domain.free_dims();
-    let sobol = Sobol::scrambled(free.len(), replicate_seed(0, 0)).unwrap();
-    let mut u = vec![0.0; free.len()];
-    let mut q = domain.lower().to_vec();
-    for d in domain.dropped() {
-        q[d.index] = d.value;
-    }
-    let points: Vec<Vec<f64>> = (0..N as u32)
-        .map(|i| {
-            sobol.point(i, &mut u);
-            for (j, &d) in free.iter().enumerate() {
-                q[d] = domain.lower()[d] + (domain.upper()[d] - domain.lower()[d]) * u[j];
-            }
-            q.clone()
-        })
-        .collect();
+    // The kernel alone over the very points the integrator uses.
+    let points = sobol_points(&domain, N);
     let mut data = Data::new(model);
     let mut m = Metrics::<f64, 3>::new(model);
     let qd = vec![0.0; model.nq()];

@@ -7,28 +7,20 @@ use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_workspace::{integrate, replicate_seed, Options, Sampler, Sobol, Weight};
 
+#[path = "../benches/common/mod.rs"]
+mod common;
+
 fn main() {
     // ROBOT=puma: the PUMA 560 with its wrist locked (as in benches/workspace.rs).
-    let puma = std::env::var("ROBOT").as_deref() == Ok("puma");
-    let (dir, urdf, tip, locks) = if puma {
-        (
-            "puma560",
-            "puma560.urdf",
+    let model = if std::env::var("ROBOT").as_deref() == Ok("puma") {
+        common::load(
+            "puma560/puma560.urdf",
             "link6",
-            vec!["joint4", "joint5", "joint6"],
+            &["joint4", "joint5", "joint6"],
         )
     } else {
-        ("artisan4", "artisan4.urdf", "wrist", vec![])
+        common::load("artisan4/artisan4.urdf", "wrist", &[])
     };
-    let root = format!("{}/robots/{dir}/", env!("CARGO_MANIFEST_DIR"));
-    let model = RobotDescription::from_file(format!("{root}{urdf}"))
-        .unwrap()
-        .build_model(&ChainOptions {
-            tip: Some(tip.into()),
-            locks: locks.iter().map(|j| (j.to_string(), 0.0)).collect(),
-            actuators: Some(ActuatorTable::from_file(format!("{root}actuators.toml")).unwrap()),
-        })
-        .unwrap();
     let n: u64 = std::env::var("N")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -61,22 +53,7 @@ fn main() {
             .ok()
             .and_then(|s| s.parse().ok())
             .unwrap_or(10);
-        let free = domain.free_dims();
-        let sobol = Sobol::scrambled(free.len(), replicate_seed(0, 0)).unwrap();
-        let mut u = vec![0.0; free.len()];
-        let mut q = domain.lower().to_vec();
-        for d in domain.dropped() {
-            q[d.index] = d.value;
-        }
-        let points: Vec<Vec<f64>> = (0..n as u32)
-            .map(|i| {
-                sobol.point(i, &mut u);
-                for (j, &d) in free.iter().enumerate() {
-                    q[d] = domain.lower()[d] + (domain.upper()[d] - domain.lower()[d]) * u[j];
-                }
-                q.clone()
-            })
-            .collect();
+        let points = common::sobol_points(&domain, n);
         let mut data = Data::new(&model);
         let mut m = Metrics::<f64, 3>::new(&model);
         let qd = vec![0.0; model.nq()];
