@@ -101,6 +101,7 @@ impl Store {
         self.bins[k] += a;
     }
 
+    #[cfg(test)]
     fn merge(&mut self, o: &Store, max_bins: usize) {
         if o.bins.is_empty() {
             return;
@@ -218,6 +219,8 @@ impl Sketch {
         }
     }
 
+    /// Adds the buckets of `o` (used by the tests; the integrator feeds one sketch per pass).
+    #[cfg(test)]
     pub(crate) fn merge(&mut self, o: &Sketch) {
         self.pos.merge(&o.pos, self.max_bins);
         self.neg.merge(&o.neg, self.max_bins);

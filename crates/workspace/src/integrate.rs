@@ -360,7 +360,7 @@ impl MetricAcc {
         self.mom_sq.merge(&o.mom_sq);
         self.min = self.min.min(o.min);
         self.max = self.max.max(o.max);
-        self.sketch.merge(&o.sketch);
+        // A chunk's sketch is empty: its values reach the pass's sketch from the records.
         self.sketch.add_all(&o.raw, weights);
         self.n_nonfinite += o.n_nonfinite;
         self.w_nonfinite += o.w_nonfinite;
