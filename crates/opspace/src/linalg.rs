@@ -342,20 +342,13 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
     }
     if M == 3 {
         // tr G⁻¹ = tr adj(G) / det G: the test needs no division.
-        let m = |r: usize, c: usize| g[(r, c)];
-        let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
-        let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
-        let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
-        let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
-        let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
-        let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
-        let tr_adj = c00 + c11 + c22;
+        let (c, det) = adjugate3(g);
         return det > T::zero()
             && det.is_finite()
-            && c00 > T::zero()
-            && c11 > T::zero()
-            && c22 > T::zero()
-            && (ratio2 + ratio2) * tr * tr_adj <= det;
+            && c[0][0] > T::zero()
+            && c[1][1] > T::zero()
+            && c[2][2] > T::zero()
+            && (ratio2 + ratio2) * tr * (c[0][0] + c[1][1] + c[2][2]) <= det;
     }
     // tr G⁻¹ = Σ_k (1/d_k) Σ_j X_kj² for G⁻¹ = Xᵀ D⁻¹ X.
     let Some((x, dinv)) = ldl_inverse_factor(g) else {
@@ -372,31 +365,32 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
     tr_inv.is_finite() && (ratio2 + ratio2) * tr * tr_inv <= T::one()
 }
 
+/// The adjugate (cofactor matrix) and determinant of the symmetric 3×3 matrix in the top-left
+/// corner of `a` (used only with M = 3).
+#[inline]
+fn adjugate3<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> ([[T; 3]; 3], T) {
+    let m = |r: usize, c: usize| a[(r, c)];
+    let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+    let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
+    let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+    let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
+    let c12 = m(0, 1) * m(0, 2) - m(0, 0) * m(1, 2);
+    let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+    let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+    ([[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]], det)
+}
+
 /// The inverse of a symmetric positive-definite m×m matrix, `None` when it is not positive
-/// definite (a pivot ≤ 0) or not finite. m = 3 by the adjugate over the determinant (one
-/// division); other m by Cholesky. The result is symmetrized.
+/// definite (a pivot ≤ 0) or not finite: m = 3 by the adjugate over the determinant (one
+/// division, Sylvester's leading minors as the test), other m by LDLᵀ (no square roots).
 pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
     let inv = if M == 3 {
-        let m = |r: usize, c: usize| a[(r, c)];
-        let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
-        let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
-        let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
-        let minor2 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
-        let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
-        if !(m(0, 0) > T::zero() && minor2 > T::zero() && det > T::zero() && det.is_finite()) {
+        let (c, det) = adjugate3(a);
+        if !(a[(0, 0)] > T::zero() && c[2][2] > T::zero() && det > T::zero() && det.is_finite()) {
             return None;
         }
-        let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
-        let c12 = m(0, 1) * m(0, 2) - m(0, 0) * m(1, 2);
         let r = T::one() / det;
-        let mut out = SMatrix::<T, M, M>::zeros();
-        let vals = [[c00, c01, c02], [c01, c11, c12], [c02, c12, minor2]];
-        for (i, row) in vals.iter().enumerate() {
-            for (j, &v) in row.iter().enumerate() {
-                out[(i, j)] = v * r;
-            }
-        }
-        out
+        SMatrix::<T, M, M>::from_fn(|i, j| c[i][j] * r)
     } else {
         // A⁻¹ = Xᵀ D⁻¹ X with X = L⁻¹.
         let (x, dinv) = ldl_inverse_factor(a)?;

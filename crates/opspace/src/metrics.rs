@@ -266,12 +266,14 @@ fn norm_and_kappa<T: Scalar, const M: usize>(sigma: &SVector<T, M>, norm: Norm) 
     }
 }
 
-/// Bᵀ B for an n×m matrix B (m×m, symmetric), by plain loops that unroll over the fixed m.
+/// Σ rᵢ rᵢᵀ over the rows rᵢ (m-vectors), m×m symmetric: the lower triangle accumulated,
+/// then mirrored.
 #[inline]
-fn gram<T: Scalar, const M: usize>(b: &OMatrix<T, Dyn, Const<M>>) -> SMatrix<T, M, M> {
+fn gram_of_rows<T: Scalar, const M: usize>(
+    rows: impl IntoIterator<Item = SVector<T, M>>,
+) -> SMatrix<T, M, M> {
     let mut g = SMatrix::<T, M, M>::zeros();
-    for i in 0..b.nrows() {
-        let row = SVector::<T, M>::from_fn(|a, _| b[(i, a)]);
+    for row in rows {
         for c in 0..M {
             for a in c..M {
                 g[(a, c)] += row[a] * row[c];
@@ -284,6 +286,12 @@ fn gram<T: Scalar, const M: usize>(b: &OMatrix<T, Dyn, Const<M>>) -> SMatrix<T, 
         }
     }
     g
+}
+
+/// Bᵀ B for an n×m matrix B (m×m, symmetric).
+#[inline]
+fn gram<T: Scalar, const M: usize>(b: &OMatrix<T, Dyn, Const<M>>) -> SMatrix<T, M, M> {
+    gram_of_rows((0..b.nrows()).map(|i| SVector::<T, M>::from_fn(|a, _| b[(i, a)])))
 }
 
 /// Bᵀ v for an n×m matrix B and an n-vector v.
@@ -387,10 +395,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
     }
     // Conditioning of WJ: exact singular values when asked for or when the cheap bound
     // 1/(tr G · tr G⁻¹) cannot certify σ_min/σ_max ≥ the threshold (linalg).
-    let mut wjjw = out
-        .jrows
-        .iter()
-        .fold(SMatrix::<T, M, M>::zeros(), |g, r| g + r * r.transpose());
+    let mut wjjw = gram_of_rows(out.jrows.iter().copied());
     if out.rows.iter().any(|&r| r >= 3) {
         for a in 0..M {
             for c in 0..M {
