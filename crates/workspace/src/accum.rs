@@ -189,19 +189,25 @@ impl Sketch {
     }
 
     /// Adds the values `xs` with weights `ws` in order, skipping NaN; the same as
-    /// [`Sketch::add`] one by one, with a fast path for a positive value whose bucket exists.
+    /// [`Sketch::add`] one by one, with a fast path for a nonzero value whose bucket exists.
     pub(crate) fn add_all(&mut self, xs: &[f64], ws: &[f64]) {
         let n = xs.len().min(ws.len());
         let mut i = 0;
         while i < n {
-            // Fast path with the store's state in locals (a store through `bins` could
+            // Fast path with the stores' state in locals (a store through the bins could
             // otherwise alias the fields and force reloads).
-            let (k, offset) = (self.k, self.pos.offset);
-            let bins = &mut self.pos.bins[..];
+            let (k, pos_offset, neg_offset) = (self.k, self.pos.offset, self.neg.offset);
+            let (pos, neg) = (&mut self.pos.bins[..], &mut self.neg.bins[..]);
             while i < n {
                 let x = xs[i];
-                if x >= f64::MIN_POSITIVE {
-                    let idx = ((x.to_bits() >> (52 - k)) as i64 - (1023i64 << k)) as i32;
+                let m = x.abs();
+                if m >= f64::MIN_POSITIVE {
+                    let idx = ((m.to_bits() >> (52 - k)) as i64 - (1023i64 << k)) as i32;
+                    let (bins, offset) = if x > 0.0 {
+                        (&mut *pos, pos_offset)
+                    } else {
+                        (&mut *neg, neg_offset)
+                    };
                     if let Some(b) = bins.get_mut(idx.wrapping_sub(offset) as u32 as usize) {
                         *b += ws[i];
                         i += 1;
@@ -355,6 +361,39 @@ mod tests {
             prop_assert!((m.w - w).abs() <= 1e-12 * w);
             prop_assert!((m.mean - mean).abs() <= 1e-9 * (1.0 + mean.abs()));
             prop_assert!((m.m2 - m2).abs() <= 1e-8 * (1.0 + m2));
+        }
+    }
+
+    proptest! {
+        /// `add_all` (fast paths for existing buckets of either sign) fills the same buckets
+        /// with the same sums as `add` one value at a time, NaN skipped, zeros and growth
+        /// of the stores included.
+        #[test]
+        fn add_all_equals_add_one_by_one(
+            vals in proptest::collection::vec((-1e3f64..1e3, 0u8..12, 1e-3f64..5.0), 1..300),
+        ) {
+            let xs: Vec<f64> = vals
+                .iter()
+                .map(|&(x, tag, _)| match tag {
+                    0 => 0.0,
+                    1 => f64::NAN,
+                    t => x * 10f64.powi(i32::from(t) - 6),
+                })
+                .collect();
+            let ws: Vec<f64> = vals.iter().map(|v| v.2).collect();
+            let (mut one, mut all) = (Sketch::new(0.005), Sketch::new(0.005));
+            for (&x, &a) in xs.iter().zip(&ws) {
+                if !x.is_nan() {
+                    one.add(x, a);
+                }
+            }
+            // In two halves, so that the second call starts with existing buckets.
+            let h = xs.len() / 2;
+            all.add_all(&xs[..h], &ws[..h]);
+            all.add_all(&xs[h..], &ws[h..]);
+            prop_assert_eq!((one.pos.offset, &one.pos.bins), (all.pos.offset, &all.pos.bins));
+            prop_assert_eq!((one.neg.offset, &one.neg.bins), (all.neg.offset, &all.neg.bins));
+            prop_assert_eq!(one.zero, all.zero);
         }
     }
 

@@ -243,25 +243,23 @@ struct MetricAcc {
     mom_sq: Moments,
     min: f64,
     max: f64,
-    /// The quantile sketch (of the whole pass; chunk accumulators leave it empty).
-    sketch: Sketch,
     /// A chunk's values in sample order, one per positive-weight sample (NaN where the value
-    /// was not finite), added to the pass's sketch when the chunk is folded: the sketch then
-    /// sees every sample in a fixed order, and chunks need no sketch storage of their own.
+    /// was not finite), added to the pass's quantile sketch when the chunk is folded: the
+    /// sketch then sees every sample in a fixed order, and chunks need no sketch of their own.
     raw: Vec<f64>,
     n_nonfinite: u64,
     w_nonfinite: f64,
 }
 
 impl MetricAcc {
-    fn new(alpha: f64) -> Self {
+    /// An empty accumulator with room for `capacity` records.
+    fn new(capacity: usize) -> Self {
         Self {
             mom: Moments::default(),
             mom_sq: Moments::default(),
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
-            sketch: Sketch::new(alpha),
-            raw: Vec::new(),
+            raw: Vec::with_capacity(capacity),
             n_nonfinite: 0,
             w_nonfinite: 0.0,
         }
@@ -354,14 +352,12 @@ impl MetricAcc {
         self.w_nonfinite = lane_total(&sums.bad);
     }
 
-    /// Folds chunk accumulator `o` in; `weights` are the sample weights of `o.raw`.
-    fn merge(&mut self, o: &Self, weights: &[f64]) {
+    /// Folds the statistics of chunk accumulator `o` in (not its records).
+    fn merge(&mut self, o: &Self) {
         self.mom.merge(&o.mom);
         self.mom_sq.merge(&o.mom_sq);
         self.min = self.min.min(o.min);
         self.max = self.max.max(o.max);
-        // A chunk's sketch is empty: its values reach the pass's sketch from the records.
-        self.sketch.add_all(&o.raw, weights);
         self.n_nonfinite += o.n_nonfinite;
         self.w_nonfinite += o.w_nonfinite;
     }
@@ -382,12 +378,9 @@ struct Acc {
 }
 
 impl Acc {
-    /// The accumulator of a pass (`capacity` 0) or of a chunk of `capacity` samples.
-    fn new(m: usize, alpha: f64, capacity: usize) -> Self {
-        let metric = || MetricAcc {
-            raw: Vec::with_capacity(capacity),
-            ..MetricAcc::new(alpha)
-        };
+    /// An empty accumulator of `m` metrics with room for `capacity` samples' records (0 for
+    /// the accumulator of a pass, which keeps no records).
+    fn new(m: usize, capacity: usize) -> Self {
         Self {
             n: 0,
             n_zero: 0,
@@ -397,7 +390,7 @@ impl Acc {
             n_positive: 0,
             weight: Sum::default(),
             weights: Vec::with_capacity(capacity),
-            metrics: (0..m).map(|_| metric()).collect(),
+            metrics: (0..m).map(|_| MetricAcc::new(capacity)).collect(),
         }
     }
 
@@ -410,7 +403,7 @@ impl Acc {
         self.n_positive += o.n_positive;
         self.weight.merge(&o.weight);
         for (a, b) in self.metrics.iter_mut().zip(&o.metrics) {
-            a.merge(b, &o.weights);
+            a.merge(b);
         }
     }
 }
@@ -447,6 +440,8 @@ struct Pass<'p, I> {
 
 struct PassResult {
     acc: Acc,
+    /// One quantile sketch per metric over the pass's samples.
+    sketches: Vec<Sketch>,
     reps: Vec<Vec<Moments>>,
     partial: bool,
 }
@@ -476,7 +471,7 @@ impl<I: Integrand> Pass<'_, I> {
         let start = c * cs;
         let end = (start + cs).min(self.n);
         let gen = &self.gens[k];
-        let mut acc = Acc::new(self.m, self.opts.quantile_accuracy, (end - start) as usize);
+        let mut acc = Acc::new(self.m, (end - start) as usize);
         let Worker {
             scratch,
             q,
@@ -526,8 +521,8 @@ impl<I: Integrand> Pass<'_, I> {
     }
 
     fn run(&self) -> PassResult {
-        let alpha = self.opts.quantile_accuracy;
-        let mut acc = Acc::new(self.m, alpha, 0);
+        let mut acc = Acc::new(self.m, 0);
+        let mut sketches = vec![Sketch::new(self.opts.quantile_accuracy); self.m];
         let mut reps = vec![vec![Moments::default(); self.m]; self.gens.len()];
         let total = self.chunks_per_rep * self.gens.len() as u64;
         // Chunks are computed in parallel waves and folded strictly in chunk order, so the
@@ -542,19 +537,22 @@ impl<I: Integrand> Pass<'_, I> {
                 .collect()
         };
         // Folds one wave; `false` when it met a cancelled chunk (the rest is dropped).
-        let fold =
-            |results: Vec<Option<(usize, Acc)>>, acc: &mut Acc, reps: &mut [Vec<Moments>]| {
-                for r in results {
-                    let Some((k, a)) = r else {
-                        return false;
-                    };
-                    for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
-                        rm.merge(&am.mom);
-                    }
-                    acc.merge(&a);
+        let fold = |results: Vec<Option<(usize, Acc)>>,
+                    acc: &mut Acc,
+                    sketches: &mut [Sketch],
+                    reps: &mut [Vec<Moments>]| {
+            for r in results {
+                let Some((k, a)) = r else {
+                    return false;
+                };
+                for ((rm, sk), am) in reps[k].iter_mut().zip(sketches.iter_mut()).zip(&a.metrics) {
+                    rm.merge(&am.mom);
+                    sk.add_all(&am.raw, &a.weights);
                 }
-                true
-            };
+                acc.merge(&a);
+            }
+            true
+        };
         let mut start = 0;
         let mut pending = (start < total).then(|| compute(start));
         start += wave;
@@ -562,7 +560,7 @@ impl<I: Integrand> Pass<'_, I> {
         while let Some(results) = pending.take() {
             let next = start;
             let (complete, computed) = rayon::join(
-                || fold(results, &mut acc, &mut reps),
+                || fold(results, &mut acc, &mut sketches, &mut reps),
                 || (next < total).then(|| compute(next)),
             );
             start += wave;
@@ -572,7 +570,12 @@ impl<I: Integrand> Pass<'_, I> {
             }
             pending = computed;
         }
-        PassResult { acc, reps, partial }
+        PassResult {
+            acc,
+            sketches,
+            reps,
+            partial,
+        }
     }
 }
 
@@ -762,16 +765,16 @@ fn integrate_in_pool<I: Integrand>(
     };
     let metrics = names
         .into_iter()
-        .zip(&acc.metrics)
+        .zip(acc.metrics.iter().zip(&main.sketches))
         .zip(errors)
-        .map(|((name, m), error)| {
+        .map(|((name, (m, sketch)), error)| {
             let empty = m.mom.w <= 0.0;
             let nan_if = |x: f64| if empty { f64::NAN } else { x };
             let q = |p: f64| {
                 if empty {
                     f64::NAN
                 } else {
-                    m.sketch.quantile(p).clamp(m.min, m.max)
+                    sketch.quantile(p).clamp(m.min, m.max)
                 }
             };
             let std = nan_if((m.mom.m2 / m.mom.w).max(0.0).sqrt());
