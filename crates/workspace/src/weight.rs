@@ -165,25 +165,31 @@ impl Weight {
     /// As [`Weight::eval`].
     #[inline]
     pub fn limit_factor(&self, domain: &Domain, q: &[f64]) -> f64 {
-        let lower = domain.lower();
-        let upper = domain.upper();
-        let mut w = 1.0;
-        for i in 0..lower.len() {
+        limit_product(self.limit_bands(domain), q)
+    }
+
+    /// (dimension, lower, upper, 1/δ) of every free dimension with a joint-limit band.
+    #[inline]
+    fn limit_bands<'a>(
+        &'a self,
+        domain: &'a Domain,
+    ) -> impl Iterator<Item = (usize, f64, f64, f64)> + 'a {
+        let (lower, upper) = (domain.lower(), domain.upper());
+        (0..lower.len()).filter_map(move |i| {
             let fraction = match &self.limit_margin {
-                LimitMargin::Off => return 1.0,
+                LimitMargin::Off => return None,
                 LimitMargin::Fraction(f) => *f,
                 LimitMargin::PerDim(v) => v[i],
             };
-            if fraction == 0.0 || domain.fixed_value(i).is_some() {
-                continue;
-            }
-            let d = (q[i] - lower[i]).min(upper[i] - q[i]);
-            w *= smoothstep(d * (1.0 / (fraction * (upper[i] - lower[i]))));
-            if w == 0.0 {
-                return 0.0;
-            }
-        }
-        w
+            (fraction != 0.0 && domain.fixed_value(i).is_none()).then(|| {
+                (
+                    i,
+                    lower[i],
+                    upper[i],
+                    1.0 / (fraction * (upper[i] - lower[i])),
+                )
+            })
+        })
     }
 
     /// `w(q)` for configuration `q` (full length, see [`Domain::dim`]) with the integrand's
@@ -227,26 +233,25 @@ impl Weight {
     /// evaluating it at many points ([`PreparedWeight::eval`] equals [`Weight::eval`] bit
     /// for bit). `self` must be valid for `domain` ([`Weight::validate`]).
     pub(crate) fn prepare<'w>(&'w self, domain: &Domain) -> PreparedWeight<'w> {
-        let (lower, upper) = (domain.lower(), domain.upper());
-        let dims = (0..lower.len())
-            .filter_map(|i| {
-                let fraction = match &self.limit_margin {
-                    LimitMargin::Off => return None,
-                    LimitMargin::Fraction(f) => *f,
-                    LimitMargin::PerDim(v) => v[i],
-                };
-                (fraction != 0.0 && domain.fixed_value(i).is_none()).then(|| {
-                    (
-                        i,
-                        lower[i],
-                        upper[i],
-                        1.0 / (fraction * (upper[i] - lower[i])),
-                    )
-                })
-            })
-            .collect();
-        PreparedWeight { weight: self, dims }
+        PreparedWeight {
+            weight: self,
+            dims: self.limit_bands(domain).collect(),
+        }
     }
+}
+
+/// Π s(d_i/δ_i) over the bands (dimension, lower, upper, 1/δ), stopping at the first zero.
+#[inline]
+fn limit_product(bands: impl IntoIterator<Item = (usize, f64, f64, f64)>, q: &[f64]) -> f64 {
+    let mut w = 1.0;
+    for (i, lo, hi, inv_delta) in bands {
+        let d = (q[i] - lo).min(hi - q[i]);
+        w *= smoothstep(d * inv_delta);
+        if w == 0.0 {
+            return 0.0;
+        }
+    }
+    w
 }
 
 /// A [`Weight`] prepared for one domain: (dimension, lower, upper, 1/δ) of each dimension
@@ -260,13 +265,9 @@ impl PreparedWeight<'_> {
     /// [`Weight::eval`] at `q`.
     #[inline]
     pub(crate) fn eval(&self, q: &[f64], info: &SampleInfo) -> f64 {
-        let mut w = 1.0;
-        for &(i, lo, hi, inv_delta) in &self.dims {
-            let d = (q[i] - lo).min(hi - q[i]);
-            w *= smoothstep(d * inv_delta);
-            if w == 0.0 {
-                return 0.0;
-            }
+        let w = limit_product(self.dims.iter().copied(), q);
+        if w == 0.0 {
+            return 0.0;
         }
         self.weight.finish(w, info)
     }
