@@ -65,66 +65,98 @@ impl Moments {
     }
 }
 
-/// Dense store of bucket weights, bucket `offset + k` at position `k`.
+/// Dense store of bucket weights (integer, see [`Sketch`]), bucket `offset + k` at position
+/// `k`.
 #[derive(Debug, Clone, Default)]
 struct Store {
     offset: i32,
-    bins: Vec<f64>,
+    bins: Vec<u64>,
 }
 
 impl Store {
     fn ensure(&mut self, lo: i32, hi: i32) {
         if self.bins.is_empty() {
             self.offset = lo;
-            self.bins.resize((hi - lo + 1) as usize, 0.0);
+            self.bins.resize((hi - lo + 1) as usize, 0);
             return;
         }
         if lo < self.offset {
             let grow = (self.offset - lo) as usize;
-            self.bins.splice(0..0, std::iter::repeat_n(0.0, grow));
+            self.bins.splice(0..0, std::iter::repeat_n(0, grow));
             self.offset = lo;
         }
         let top = self.offset + self.bins.len() as i32 - 1;
         if hi > top {
-            self.bins.resize(self.bins.len() + (hi - top) as usize, 0.0);
+            self.bins.resize(self.bins.len() + (hi - top) as usize, 0);
         }
     }
 
     #[inline]
-    fn add(&mut self, idx: i32, a: f64, max_bins: usize) {
+    fn add(&mut self, idx: i32, c: u64, max_bins: usize) {
         if self.bins.is_empty() || idx < self.offset || idx >= self.offset + self.bins.len() as i32
         {
             self.ensure(idx, idx);
             self.collapse(max_bins);
         }
         let k = (idx.max(self.offset) - self.offset) as usize;
-        self.bins[k] += a;
+        self.bins[k] += c;
     }
 
-    #[cfg(test)]
     fn merge(&mut self, o: &Store, max_bins: usize) {
         if o.bins.is_empty() {
             return;
         }
         self.ensure(o.offset, o.offset + o.bins.len() as i32 - 1);
         let shift = (o.offset - self.offset) as usize;
-        for (k, &b) in o.bins.iter().enumerate() {
-            self.bins[shift + k] += b;
+        for (b, &c) in self.bins[shift..].iter_mut().zip(&o.bins) {
+            *b += c;
         }
         self.collapse(max_bins);
     }
 
     /// Folds the lowest buckets into one so that at most `max_bins` remain (only the
-    /// smallest magnitudes lose accuracy).
+    /// smallest magnitudes lose accuracy). The result depends only on the buckets' contents,
+    /// not on when it ran: a bucket folded early lies below every later threshold too.
     fn collapse(&mut self, max_bins: usize) {
         if self.bins.len() <= max_bins {
             return;
         }
         let excess = self.bins.len() - max_bins;
-        let folded: f64 = self.bins[..=excess].iter().sum();
+        let folded: u64 = self.bins[..=excess].iter().sum();
         self.bins.drain(..excess);
         self.bins[0] = folded;
         self.offset += excess as i32;
+    }
+
+    fn total(&self) -> u128 {
+        self.bins.iter().map(|&c| u128::from(c)).sum()
+    }
+}
+
+/// Sample weights as the integers a quantile sketch adds: `round(a / a_max · 2^k)` with the
+/// largest `k ≤ 52` at which `n` samples of weight up to `a_max` cannot overflow a `u64`
+/// sum. Integer sums are exact, so sketches filled by different threads in any order merge
+/// into the same sketch bit for bit; the rounding moves a quantile's rank by at most
+/// `2^−k` of the largest sample weight per sample.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WeightScale {
+    scale: f64,
+}
+
+impl WeightScale {
+    /// The scale for `n` samples with weights in `(0, a_max]`.
+    pub(crate) fn new(a_max: f64, n: u64) -> Self {
+        let k = (62 - (64 - n.max(1).leading_zeros()) as i32).clamp(0, 52);
+        let scale = 2f64.powi(k) / a_max;
+        Self {
+            scale: if scale.is_finite() { scale } else { 0.0 },
+        }
+    }
+
+    /// The integer weight of a sample of weight `a` (≥ 0).
+    #[inline]
+    pub(crate) fn count(&self, a: f64) -> u64 {
+        (a * self.scale + 0.5) as i64 as u64
     }
 }
 
@@ -133,12 +165,12 @@ impl Store {
 /// linearly interpolated logarithm f(x) = e + (μ − 1) for x = μ·2^e (the exponent and the top
 /// k mantissa bits). A bucket then spans at most a factor γ' = 1 + 2^−k; k is the smallest with
 /// (γ' − 1)/(γ' + 1) ≤ α. Negatives go likewise by `|x|`, exact zeros (and `|x| <`
-/// [`f64::MIN_POSITIVE`]) to a zero bucket; each bucket sums the weights. A quantile is
-/// answered by the representative `2·lo·hi/(lo+hi)` of the bucket where the cumulative weight
-/// reaches `p · W`, which is within relative error `α` of
-/// the weighted lower `p`-quantile of the samples (unless buckets were collapsed, see
-/// [`Store::collapse`]). Merging adds buckets: with a fixed merge order the result is
-/// deterministic.
+/// [`f64::MIN_POSITIVE`]) to a zero bucket; each bucket sums the integer weights of its
+/// samples ([`WeightScale`]). A quantile is answered by the representative `2·lo·hi/(lo+hi)`
+/// of the bucket where the cumulative weight reaches `p · W`, which is within relative error
+/// `α` of the weighted lower `p`-quantile of the samples (unless buckets were collapsed, see
+/// [`Store::collapse`]). Merging adds buckets exactly, so the result does not depend on how
+/// the samples were split between sketches or in which order they were added.
 #[derive(Debug, Clone)]
 pub(crate) struct Sketch {
     /// Mantissa bits kept in the bucket index.
@@ -146,7 +178,7 @@ pub(crate) struct Sketch {
     max_bins: usize,
     pos: Store,
     neg: Store,
-    zero: f64,
+    zero: u64,
 }
 
 /// Bucket limit per sign: at α = 0.5 % (k = 7, 128 buckets per octave) it spans 128 octaves,
@@ -164,7 +196,7 @@ impl Sketch {
             max_bins: SKETCH_MAX_BINS,
             pos: Store::default(),
             neg: Store::default(),
-            zero: 0.0,
+            zero: 0,
         }
     }
 
@@ -174,59 +206,62 @@ impl Sketch {
         ((m.to_bits() >> (52 - self.k)) as i64 - (1023i64 << self.k)) as i32
     }
 
+    /// Adds the finite value `x` with integer weight `c`.
     #[inline]
-    pub(crate) fn add(&mut self, x: f64, a: f64) {
+    pub(crate) fn add(&mut self, x: f64, c: u64) {
         let m = x.abs();
         if m < f64::MIN_POSITIVE {
-            self.zero += a;
+            self.zero += c;
         } else if x > 0.0 {
             let i = self.index(m);
-            self.pos.add(i, a, self.max_bins);
+            self.pos.add(i, c, self.max_bins);
         } else {
             let i = self.index(m);
-            self.neg.add(i, a, self.max_bins);
+            self.neg.add(i, c, self.max_bins);
         }
     }
 
-    /// Adds the values `xs` with weights `ws` in order, skipping NaN; the same as
-    /// [`Sketch::add`] one by one, with a fast path for a nonzero value whose bucket exists.
-    pub(crate) fn add_all(&mut self, xs: &[f64], ws: &[f64]) {
-        let n = xs.len().min(ws.len());
+    /// Adds the values `xs` with integer weights `cs` in order, skipping values that are not
+    /// finite; the same as [`Sketch::add`] one by one, with a fast path for a nonzero value
+    /// whose bucket exists.
+    pub(crate) fn add_all(&mut self, xs: &[f64], cs: &[u64]) {
+        let n = xs.len().min(cs.len());
         let mut i = 0;
         while i < n {
             // Fast path with the stores' state in locals (a store through the bins could
             // otherwise alias the fields and force reloads).
             let (k, pos_offset, neg_offset) = (self.k, self.pos.offset, self.neg.offset);
             let (pos, neg) = (&mut self.pos.bins[..], &mut self.neg.bins[..]);
+            let bias = 1023i64 << k;
             while i < n {
-                let x = xs[i];
-                let m = x.abs();
-                if m >= f64::MIN_POSITIVE {
-                    let idx = ((m.to_bits() >> (52 - k)) as i64 - (1023i64 << k)) as i32;
-                    let (bins, offset) = if x > 0.0 {
-                        (&mut *pos, pos_offset)
-                    } else {
-                        (&mut *neg, neg_offset)
-                    };
-                    if let Some(b) = bins.get_mut(idx.wrapping_sub(offset) as u32 as usize) {
-                        *b += ws[i];
-                        i += 1;
-                        continue;
-                    }
+                // Exponent and top k mantissa bits of |x|; the sign bit picks the store. A
+                // zero, subnormal, infinite or NaN value maps below or above every bucket a
+                // store can hold (stores only hold buckets of normal values), so it leaves
+                // the fast path for `add`.
+                let bits = xs[i].to_bits();
+                let idx = (((bits << 1) >> (53 - k)) as i64 - bias) as i32;
+                let (bins, offset) = if bits >> 63 == 0 {
+                    (&mut *pos, pos_offset)
+                } else {
+                    (&mut *neg, neg_offset)
+                };
+                if let Some(b) = bins.get_mut(idx.wrapping_sub(offset) as u32 as usize) {
+                    *b += cs[i];
+                    i += 1;
+                    continue;
                 }
                 break;
             }
             if i < n {
-                if !xs[i].is_nan() {
-                    self.add(xs[i], ws[i]);
+                if xs[i].is_finite() {
+                    self.add(xs[i], cs[i]);
                 }
                 i += 1;
             }
         }
     }
 
-    /// Adds the buckets of `o` (used by the tests; the integrator feeds one sketch per pass).
-    #[cfg(test)]
+    /// Adds the buckets of `o` (exactly: the order of merges does not matter).
     pub(crate) fn merge(&mut self, o: &Sketch) {
         self.pos.merge(&o.pos, self.max_bins);
         self.neg.merge(&o.neg, self.max_bins);
@@ -249,35 +284,34 @@ impl Sketch {
 
     /// Weighted lower `p`-quantile estimate, NaN when empty.
     pub(crate) fn quantile(&self, p: f64) -> f64 {
-        let total: f64 =
-            self.neg.bins.iter().sum::<f64>() + self.zero + self.pos.bins.iter().sum::<f64>();
-        if total <= 0.0 {
+        let total = self.neg.total() + u128::from(self.zero) + self.pos.total();
+        if total == 0 {
             return f64::NAN;
         }
-        let rank = p * total;
-        let mut cum = 0.0;
+        let rank = p * total as f64;
+        let mut cum: u128 = 0;
         let mut last = f64::NAN;
         for (k, &b) in self.neg.bins.iter().enumerate().rev() {
-            if b > 0.0 {
-                cum += b;
+            if b > 0 {
+                cum += u128::from(b);
                 last = -self.value(self.neg.offset + k as i32);
-                if cum >= rank {
+                if cum as f64 >= rank {
                     return last;
                 }
             }
         }
-        if self.zero > 0.0 {
-            cum += self.zero;
+        if self.zero > 0 {
+            cum += u128::from(self.zero);
             last = 0.0;
-            if cum >= rank {
+            if cum as f64 >= rank {
                 return last;
             }
         }
         for (k, &b) in self.pos.bins.iter().enumerate() {
-            if b > 0.0 {
-                cum += b;
+            if b > 0 {
+                cum += u128::from(b);
                 last = self.value(self.pos.offset + k as i32);
-                if cum >= rank {
+                if cum as f64 >= rank {
                     return last;
                 }
             }
@@ -313,25 +347,30 @@ mod tests {
             p in 0.0f64..=1.0,
             split in 1usize..50,
         ) {
-            // Mix of magnitudes, signs and exact zeros.
-            let v: Vec<(f64, f64)> = vals
+            // Mix of magnitudes, signs and exact zeros; weights as the sketch's integers.
+            let scale = WeightScale::new(10.0, vals.len() as u64);
+            let v: Vec<(f64, u64)> = vals
                 .iter()
-                .map(|&(x, a, z)| (if z == 0 { 0.0 } else { x * 10f64.powi(i32::from(z) - 5) }, a))
+                .map(|&(x, a, z)| {
+                    let x = if z == 0 { 0.0 } else { x * 10f64.powi(i32::from(z) - 5) };
+                    (x, scale.count(a))
+                })
                 .collect();
             let alpha = 0.005;
             let mut total = Sketch::new(alpha);
             for part in v.chunks(split) {
                 let mut s = Sketch::new(alpha);
-                for &(x, a) in part {
-                    s.add(x, a);
+                for &(x, c) in part {
+                    s.add(x, c);
                 }
                 total.merge(&s);
             }
-            let exact = exact_quantile(&v, p);
+            let vf: Vec<(f64, f64)> = v.iter().map(|&(x, c)| (x, c as f64)).collect();
+            let exact = exact_quantile(&vf, p);
             let est = total.quantile(p);
             // Ties at a bucket boundary are the only way to pick a neighbouring sample: skip
             // cases where the exact rank sits (to rounding) on a cumulative boundary.
-            let mut s = v.clone();
+            let mut s = vf.clone();
             s.sort_by(|a, b| a.0.total_cmp(&b.0));
             let tot: f64 = s.iter().map(|x| x.1).sum();
             let mut cum = 0.0;
@@ -339,6 +378,51 @@ mod tests {
             if !near_tie {
                 prop_assert!((est - exact).abs() <= alpha * exact.abs() * (1.0 + 1e-9),
                     "p {p}: est {est} exact {exact}");
+            }
+        }
+
+        /// Sketches of any partition of the samples, filled and merged in any order, are the
+        /// same sketch (integer bucket sums), bucket collapsing included.
+        #[test]
+        fn sketch_independent_of_partition_and_order(
+            vals in proptest::collection::vec((-1e3f64..1e3, 0u8..40, 1e-3f64..5.0), 1..300),
+            cuts in proptest::collection::vec(0usize..300, 0..6),
+            max_bins in 4usize..64,
+        ) {
+            let scale = WeightScale::new(5.0, vals.len() as u64);
+            let xs: Vec<(f64, u64)> = vals
+                .iter()
+                .map(|&(x, t, a)| {
+                    let x = if t == 0 { 0.0 } else { x * 2f64.powi(i32::from(t) - 20) };
+                    (x, scale.count(a))
+                })
+                .collect();
+            let new = || Sketch { max_bins, ..Sketch::new(0.01) };
+            let mut one = new();
+            for &(x, c) in &xs {
+                one.add(x, c);
+            }
+            let mut cuts: Vec<usize> = cuts.into_iter().map(|c| c.min(xs.len())).collect();
+            cuts.extend([0, xs.len()]);
+            cuts.sort_unstable();
+            let mut merged = new();
+            // Parts in reverse order, each filled back to front.
+            for w in cuts.windows(2).rev() {
+                let mut s = new();
+                for &(x, c) in xs[w[0]..w[1]].iter().rev() {
+                    s.add(x, c);
+                }
+                merged.merge(&s);
+            }
+            let nonzero = |st: &Store| -> Vec<(i32, u64)> {
+                st.bins.iter().enumerate().filter(|b| *b.1 > 0)
+                    .map(|(k, &b)| (st.offset + k as i32, b)).collect()
+            };
+            prop_assert_eq!(nonzero(&one.pos), nonzero(&merged.pos));
+            prop_assert_eq!(nonzero(&one.neg), nonzero(&merged.neg));
+            prop_assert_eq!(one.zero, merged.zero);
+            for p in [0.0, 0.1, 0.5, 0.9, 1.0] {
+                prop_assert_eq!(one.quantile(p).to_bits(), merged.quantile(p).to_bits());
             }
         }
 
@@ -366,8 +450,8 @@ mod tests {
 
     proptest! {
         /// `add_all` (fast paths for existing buckets of either sign) fills the same buckets
-        /// with the same sums as `add` one value at a time, NaN skipped, zeros and growth
-        /// of the stores included.
+        /// with the same sums as `add` one value at a time, NaN and infinities skipped, signed
+        /// zeros, subnormals and growth of the stores included.
         #[test]
         fn add_all_equals_add_one_by_one(
             vals in proptest::collection::vec((-1e3f64..1e3, 0u8..12, 1e-3f64..5.0), 1..300),
@@ -375,15 +459,18 @@ mod tests {
             let xs: Vec<f64> = vals
                 .iter()
                 .map(|&(x, tag, _)| match tag {
-                    0 => 0.0,
+                    0 => 0.0 * x.signum(),
                     1 => f64::NAN,
+                    2 => f64::INFINITY * x.signum(),
+                    3 => f64::MIN_POSITIVE * x / 1e4,
                     t => x * 10f64.powi(i32::from(t) - 6),
                 })
                 .collect();
-            let ws: Vec<f64> = vals.iter().map(|v| v.2).collect();
+            let scale = WeightScale::new(5.0, vals.len() as u64);
+            let ws: Vec<u64> = vals.iter().map(|v| scale.count(v.2)).collect();
             let (mut one, mut all) = (Sketch::new(0.005), Sketch::new(0.005));
             for (&x, &a) in xs.iter().zip(&ws) {
-                if !x.is_nan() {
+                if x.is_finite() {
                     one.add(x, a);
                 }
             }
@@ -395,6 +482,18 @@ mod tests {
             prop_assert_eq!((one.neg.offset, &one.neg.bins), (all.neg.offset, &all.neg.bins));
             prop_assert_eq!(one.zero, all.zero);
         }
+    }
+
+    #[test]
+    fn weight_scale_is_exact_at_the_top_and_cannot_overflow() {
+        let s = WeightScale::new(0.25, 1000);
+        assert_eq!(s.count(0.25), 1 << 52);
+        assert_eq!(s.count(0.125), 1 << 51);
+        assert_eq!(s.count(0.0), 0);
+        // 2^40 samples: k = 62 − 41 = 21, so the sum of 2^40 full weights is 2^61.
+        let s = WeightScale::new(1.0, 1 << 40);
+        assert_eq!(s.count(1.0), 1 << 21);
+        assert!((1u64 << 40).checked_mul(s.count(1.0)).is_some());
     }
 
     #[test]
@@ -413,10 +512,10 @@ mod tests {
         let mut s = Sketch::new(0.01);
         s.max_bins = 16;
         for i in 0..100 {
-            s.add(1.1f64.powi(i), 1.0);
+            s.add(1.1f64.powi(i), 3);
         }
-        let total: f64 = s.pos.bins.iter().sum();
-        assert_eq!(total, 100.0);
+        let total: u64 = s.pos.bins.iter().sum();
+        assert_eq!(total, 300);
         assert!(s.pos.bins.len() <= 16);
         // High quantiles stay accurate.
         let top = 1.1f64.powi(99);

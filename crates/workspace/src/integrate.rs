@@ -1,11 +1,12 @@
 //! The parallel, deterministic integrator.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::accum::{Moments, Sketch, Sum};
+use crate::accum::{Moments, Sketch, Sum, WeightScale};
 use crate::domain::{Domain, DroppedDim};
 use crate::error::{Error, Result};
 use crate::integrand::Integrand;
@@ -243,84 +244,131 @@ struct MetricAcc {
     mom_sq: Moments,
     min: f64,
     max: f64,
-    /// A chunk's values in sample order, one per positive-weight sample (NaN where the value
-    /// was not finite), added to the pass's quantile sketch when the chunk is folded: the
-    /// sketch then sees every sample in a fixed order, and chunks need no sketch of their own.
-    raw: Vec<f64>,
     n_nonfinite: u64,
     w_nonfinite: f64,
 }
 
+/// A chunk's sample weights in lanes of [`LANES`]: `Σ a` and `Σ a²` over its
+/// positive-weight samples, shared by every metric without a non-finite record.
+struct ChunkWeights {
+    w: f64,
+    w2: f64,
+}
+
+impl ChunkWeights {
+    fn new(weights: &[f64]) -> Self {
+        let (mut w, mut w2) = ([0.0f64; LANES], [0.0f64; LANES]);
+        let split = weights.len() / LANES * LANES;
+        for ws in weights[..split].chunks_exact(LANES) {
+            for l in 0..LANES {
+                w[l] += ws[l];
+                w2[l] += ws[l] * ws[l];
+            }
+        }
+        for (l, &a) in weights[split..].iter().enumerate() {
+            w[l] += a;
+            w2[l] += a * a;
+        }
+        Self {
+            w: lane_total(&w),
+            w2: lane_total(&w2),
+        }
+    }
+}
+
 impl MetricAcc {
-    /// An empty accumulator with room for `capacity` records.
-    fn new(capacity: usize) -> Self {
+    fn new() -> Self {
         Self {
             mom: Moments::default(),
             mom_sq: Moments::default(),
             min: f64::INFINITY,
             max: f64::NEG_INFINITY,
-            raw: Vec::with_capacity(capacity),
             n_nonfinite: 0,
             w_nonfinite: 0.0,
         }
     }
 
-    /// Records the value x of the next positive-weight sample of a chunk (NaN when x is not
-    /// finite); [`MetricAcc::summarize_chunk`] turns the records into statistics.
-    #[inline]
-    fn record(&mut self, x: f64) -> bool {
-        let finite = x.is_finite();
-        self.raw.push(if finite { x } else { f64::NAN });
-        finite
-    }
-
-    /// The chunk's moments, extremes and non-finite counts from its records and their sample
-    /// weights: two passes (weighted mean, then Σ a (x − mean)²), the most accurate way and
-    /// free of per-sample divisions; `squared` also forms the moments with weights a². Sums
-    /// run in [`LANES`] interleaved partial sums (a fixed order, so still deterministic) to
-    /// break the floating-point dependency chain.
-    fn summarize_chunk(&mut self, weights: &[f64], squared: bool) {
-        let n = self.raw.len().min(weights.len());
-        let (raw, weights) = (&self.raw[..n], &weights[..n]);
+    /// The chunk's moments, extremes and non-finite counts from its records `raw` (one per
+    /// positive-weight sample, NaN where the value was not finite) and their sample weights:
+    /// two passes (weighted mean, then Σ a (x − mean)²), the most accurate way and free of
+    /// per-sample divisions; `squared` also forms the moments with weights a². Sums run in
+    /// [`LANES`] interleaved partial sums (a fixed order, so still deterministic) to break
+    /// the floating-point dependency chain. Without NaN records the weight sums are the
+    /// chunk's (`tot`) and the loops need no masking.
+    fn summarize_chunk(&mut self, raw: &[f64], weights: &[f64], tot: &ChunkWeights, squared: bool) {
+        let n = raw.len().min(weights.len());
+        let (raw, weights) = (&raw[..n], &weights[..n]);
         let split = n / LANES * LANES;
-        let mut sums = LaneSums::default();
-        for (xs, ws) in raw[..split]
-            .chunks_exact(LANES)
-            .zip(weights[..split].chunks_exact(LANES))
-        {
-            for l in 0..LANES {
-                sums.add(l, xs[l], ws[l], squared);
-            }
-        }
-        for (l, (&x, &a)) in raw[split..].iter().zip(&weights[split..]).enumerate() {
-            sums.add(l, x, a, squared);
-        }
-        // Extremes in lanes too; a comparison with NaN is false, so NaN records are skipped.
+        let n_bad = raw.iter().filter(|x| x.is_nan()).count() as u64;
+        // Extremes in lanes; a comparison with NaN is false, so NaN records are skipped.
         let (mut lo, mut hi) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES]);
-        for xs in raw[..split].chunks_exact(LANES) {
-            for l in 0..LANES {
-                lo[l] = if xs[l] < lo[l] { xs[l] } else { lo[l] };
-                hi[l] = if xs[l] > hi[l] { xs[l] } else { hi[l] };
+        let (w, w2, w_bad, s, s2) = if n_bad == 0 {
+            let (mut s, mut s2) = ([0.0f64; LANES], [0.0f64; LANES]);
+            for (xs, ws) in raw[..split]
+                .chunks_exact(LANES)
+                .zip(weights[..split].chunks_exact(LANES))
+            {
+                for l in 0..LANES {
+                    let (x, a) = (xs[l], ws[l]);
+                    s[l] += a * x;
+                    if squared {
+                        s2[l] += a * a * x;
+                    }
+                    lo[l] = if x < lo[l] { x } else { lo[l] };
+                    hi[l] = if x > hi[l] { x } else { hi[l] };
+                }
             }
-        }
-        for (l, &x) in raw[split..].iter().enumerate() {
-            lo[l] = if x < lo[l] { x } else { lo[l] };
-            hi[l] = if x > hi[l] { x } else { hi[l] };
-        }
+            for (l, (&x, &a)) in raw[split..].iter().zip(&weights[split..]).enumerate() {
+                s[l] += a * x;
+                if squared {
+                    s2[l] += a * a * x;
+                }
+                lo[l] = if x < lo[l] { x } else { lo[l] };
+                hi[l] = if x > hi[l] { x } else { hi[l] };
+            }
+            (tot.w, tot.w2, 0.0, lane_total(&s), lane_total(&s2))
+        } else {
+            let mut sums = LaneSums::default();
+            for (xs, ws) in raw[..split]
+                .chunks_exact(LANES)
+                .zip(weights[..split].chunks_exact(LANES))
+            {
+                for l in 0..LANES {
+                    sums.add(l, xs[l], ws[l], squared);
+                    lo[l] = if xs[l] < lo[l] { xs[l] } else { lo[l] };
+                    hi[l] = if xs[l] > hi[l] { xs[l] } else { hi[l] };
+                }
+            }
+            for (l, (&x, &a)) in raw[split..].iter().zip(&weights[split..]).enumerate() {
+                sums.add(l, x, a, squared);
+                lo[l] = if x < lo[l] { x } else { lo[l] };
+                hi[l] = if x > hi[l] { x } else { hi[l] };
+            }
+            (
+                lane_total(&sums.w),
+                lane_total(&sums.w2),
+                lane_total(&sums.bad),
+                lane_total(&sums.s),
+                lane_total(&sums.s2),
+            )
+        };
         let lo = lo
             .iter()
             .fold(f64::INFINITY, |m, &v| if v < m { v } else { m });
         let hi = hi
             .iter()
             .fold(f64::NEG_INFINITY, |m, &v| if v > m { v } else { m });
-        let n_bad = raw.iter().filter(|x| x.is_nan()).count() as u64;
         let two_pass = |w: f64, s: f64, squared_weights: bool| {
             if w <= 0.0 {
                 return Moments::default();
             }
             let mean = s / w;
             let term = |x: f64, a: f64| {
-                let d = if x.is_nan() { 0.0 } else { x - mean };
+                let d = if n_bad > 0 && x.is_nan() {
+                    0.0
+                } else {
+                    x - mean
+                };
                 let aw = if squared_weights { a * a } else { a };
                 aw * d * d
             };
@@ -342,17 +390,17 @@ impl MetricAcc {
                 m2: lane_total(&m2),
             }
         };
-        self.mom = two_pass(lane_total(&sums.w), lane_total(&sums.s), false);
+        self.mom = two_pass(w, s, false);
         if squared {
-            self.mom_sq = two_pass(lane_total(&sums.w2), lane_total(&sums.s2), true);
+            self.mom_sq = two_pass(w2, s2, true);
         }
         self.min = lo;
         self.max = hi;
         self.n_nonfinite = n_bad;
-        self.w_nonfinite = lane_total(&sums.bad);
+        self.w_nonfinite = w_bad;
     }
 
-    /// Folds the statistics of chunk accumulator `o` in (not its records).
+    /// Folds the statistics of chunk accumulator `o` in.
     fn merge(&mut self, o: &Self) {
         self.mom.merge(&o.mom);
         self.mom_sq.merge(&o.mom_sq);
@@ -372,15 +420,12 @@ struct Acc {
     n_bad_weight: u64,
     n_positive: u64,
     weight: Sum,
-    /// A chunk's positive sample weights in sample order (see [`MetricAcc::raw`]).
-    weights: Vec<f64>,
     metrics: Vec<MetricAcc>,
 }
 
 impl Acc {
-    /// An empty accumulator of `m` metrics with room for `capacity` samples' records (0 for
-    /// the accumulator of a pass, which keeps no records).
-    fn new(m: usize, capacity: usize) -> Self {
+    /// An empty accumulator of `m` metrics.
+    fn new(m: usize) -> Self {
         Self {
             n: 0,
             n_zero: 0,
@@ -389,8 +434,7 @@ impl Acc {
             n_bad_weight: 0,
             n_positive: 0,
             weight: Sum::default(),
-            weights: Vec::with_capacity(capacity),
-            metrics: (0..m).map(|_| MetricAcc::new(capacity)).collect(),
+            metrics: (0..m).map(|_| MetricAcc::new()).collect(),
         }
     }
 
@@ -415,6 +459,13 @@ struct Worker<S> {
     /// Sampler state carried between consecutive points of a chunk.
     state: Vec<u32>,
     out: Vec<f64>,
+    /// A chunk's records, metric-major: metric k's value of the j-th positive-weight sample
+    /// at `k · chunk_size + j` (NaN where it was not finite).
+    raw: Vec<f64>,
+    /// The chunk's positive sample weights in sample order.
+    weights: Vec<f64>,
+    /// The same weights as the quantile sketches' integers ([`WeightScale`]).
+    counts: Vec<u64>,
 }
 
 /// Everything one pass (one point set, possibly several replicates) needs.
@@ -434,6 +485,12 @@ struct Pass<'p, I> {
     m: usize,
     /// Whether to accumulate the `a²`-weighted moments (Monte Carlo, one replicate).
     need_sq: bool,
+    /// Sample weights as the sketches' integers.
+    scale: WeightScale,
+    /// One set of quantile sketches (one per metric) per thread of the pool, filled by the
+    /// chunks that thread computes and merged at the end of the pass: integer bucket sums
+    /// make the merged sketch independent of which thread took which chunk.
+    sketches: Vec<Mutex<Vec<Sketch>>>,
     done: &'p AtomicU64,
     progress_total: u64,
 }
@@ -458,6 +515,9 @@ impl<I: Integrand> Pass<'_, I> {
             u: vec![0.0; self.free.len()],
             state: vec![0; self.free.len()],
             out: vec![f64::NAN; self.m],
+            raw: vec![f64::NAN; self.m * self.opts.chunk_size],
+            weights: Vec::with_capacity(self.opts.chunk_size),
+            counts: Vec::with_capacity(self.opts.chunk_size),
         }
     }
 
@@ -471,14 +531,20 @@ impl<I: Integrand> Pass<'_, I> {
         let start = c * cs;
         let end = (start + cs).min(self.n);
         let gen = &self.gens[k];
-        let mut acc = Acc::new(self.m, (end - start) as usize);
+        let mut acc = Acc::new(self.m);
         let Worker {
             scratch,
             q,
             u,
             state,
             out,
+            raw,
+            weights,
+            counts,
         } = st;
+        let cap = self.opts.chunk_size;
+        weights.clear();
+        counts.clear();
         for i in start..end {
             let rho = gen.next_point(i, i == start, state, u);
             for (j, &d) in self.free.iter().enumerate() {
@@ -501,17 +567,31 @@ impl<I: Integrand> Pass<'_, I> {
                 continue;
             }
             let a = self.volume * rho * w;
+            let j = weights.len();
             acc.n_positive += 1;
             acc.weight.add(a);
-            acc.weights.push(a);
+            weights.push(a);
+            counts.push(self.scale.count(a));
             let mut any_nonfinite = false;
-            for (ma, &x) in acc.metrics.iter_mut().zip(out.iter()) {
-                any_nonfinite |= !ma.record(x);
+            for (column, &x) in raw.chunks_exact_mut(cap).zip(out.iter()) {
+                let finite = x.is_finite();
+                any_nonfinite |= !finite;
+                column[j] = if finite { x } else { f64::NAN };
             }
             acc.n_nonfinite += u64::from(any_nonfinite);
         }
-        for ma in &mut acc.metrics {
-            ma.summarize_chunk(&acc.weights, self.need_sq);
+        let np = weights.len();
+        let tot = ChunkWeights::new(weights);
+        for (ma, column) in acc.metrics.iter_mut().zip(raw.chunks_exact(cap)) {
+            ma.summarize_chunk(&column[..np], weights, &tot, self.need_sq);
+        }
+        let slot = rayon::current_thread_index().unwrap_or(0) % self.sketches.len();
+        // Only this thread takes this lock while the pass runs (`Err` would mean a panic of
+        // this same thread, which unwinds the pass anyway).
+        if let Ok(mut sketches) = self.sketches[slot].lock() {
+            for (sk, column) in sketches.iter_mut().zip(raw.chunks_exact(cap)) {
+                sk.add_all(&column[..np], counts);
+            }
         }
         if let Some(p) = self.opts.progress {
             let d = self.done.fetch_add(end - start, Ordering::Relaxed) + (end - start);
@@ -521,8 +601,7 @@ impl<I: Integrand> Pass<'_, I> {
     }
 
     fn run(&self) -> PassResult {
-        let mut acc = Acc::new(self.m, 0);
-        let mut sketches = vec![Sketch::new(self.opts.quantile_accuracy); self.m];
+        let mut acc = Acc::new(self.m);
         let mut reps = vec![vec![Moments::default(); self.m]; self.gens.len()];
         let total = self.chunks_per_rep * self.gens.len() as u64;
         // Chunks are computed in parallel waves and folded strictly in chunk order, so the
@@ -537,22 +616,19 @@ impl<I: Integrand> Pass<'_, I> {
                 .collect()
         };
         // Folds one wave; `false` when it met a cancelled chunk (the rest is dropped).
-        let fold = |results: Vec<Option<(usize, Acc)>>,
-                    acc: &mut Acc,
-                    sketches: &mut [Sketch],
-                    reps: &mut [Vec<Moments>]| {
-            for r in results {
-                let Some((k, a)) = r else {
-                    return false;
-                };
-                for ((rm, sk), am) in reps[k].iter_mut().zip(sketches.iter_mut()).zip(&a.metrics) {
-                    rm.merge(&am.mom);
-                    sk.add_all(&am.raw, &a.weights);
+        let fold =
+            |results: Vec<Option<(usize, Acc)>>, acc: &mut Acc, reps: &mut [Vec<Moments>]| {
+                for r in results {
+                    let Some((k, a)) = r else {
+                        return false;
+                    };
+                    for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
+                        rm.merge(&am.mom);
+                    }
+                    acc.merge(&a);
                 }
-                acc.merge(&a);
-            }
-            true
-        };
+                true
+            };
         let mut start = 0;
         let mut pending = (start < total).then(|| compute(start));
         start += wave;
@@ -560,7 +636,7 @@ impl<I: Integrand> Pass<'_, I> {
         while let Some(results) = pending.take() {
             let next = start;
             let (complete, computed) = rayon::join(
-                || fold(results, &mut acc, &mut sketches, &mut reps),
+                || fold(results, &mut acc, &mut reps),
                 || (next < total).then(|| compute(next)),
             );
             start += wave;
@@ -569,6 +645,16 @@ impl<I: Integrand> Pass<'_, I> {
                 break;
             }
             pending = computed;
+        }
+        // On a cancelled run the sketches may also hold chunks computed after the first
+        // cancelled one, which the moments dropped (at most one wave).
+        let mut sketches = vec![Sketch::new(self.opts.quantile_accuracy); self.m];
+        for slot in &self.sketches {
+            if let Ok(worker) = slot.lock() {
+                for (s, w) in sketches.iter_mut().zip(worker.iter()) {
+                    s.merge(w);
+                }
+            }
         }
         PassResult {
             acc,
@@ -680,15 +766,19 @@ fn integrate_in_pool<I: Integrand>(
         .collect();
     let volume = domain.free_volume();
     let cs = opts.chunk_size as u64;
+    let threads = rayon::current_num_threads().max(1);
     let make_pass = |s: &Sampler, k: usize, n: u64| -> Result<Pass<'_, I>> {
+        let gens: Vec<PointGen> = (0..k as u64)
+            .map(|r| PointGen::new(s, d, n, r))
+            .collect::<Result<_>>()?;
+        let max_rho = gens.iter().fold(0.0f64, |m, g| m.max(g.max_weight(d)));
+        let sketch = Sketch::new(opts.quantile_accuracy);
         Ok(Pass {
             domain,
             prepared: weight.prepare(domain),
             integrand,
             opts,
-            gens: (0..k as u64)
-                .map(|r| PointGen::new(s, d, n, r))
-                .collect::<Result<_>>()?,
+            gens,
             n,
             chunks_per_rep: n.div_ceil(cs),
             free: free.to_vec(),
@@ -697,6 +787,10 @@ fn integrate_in_pool<I: Integrand>(
             volume,
             m: names.len(),
             need_sq: matches!(s, Sampler::MonteCarlo { .. }) && k == 1,
+            scale: WeightScale::new(volume * max_rho, n.saturating_mul(k as u64)),
+            sketches: (0..threads)
+                .map(|_| Mutex::new(vec![sketch.clone(); names.len()]))
+                .collect(),
             done: &done,
             progress_total,
         })

@@ -406,6 +406,17 @@ impl PointGen {
         })
     }
 
+    /// The largest relative point weight [`PointGen::point`] returns in `dims` dimensions.
+    pub(crate) fn max_weight(&self, dims: usize) -> f64 {
+        match self {
+            Self::Sobol { inv_n, .. } | Self::Mc { inv_n, .. } => *inv_n,
+            Self::Gauss { rel_weights, .. } => {
+                let w = rel_weights.iter().fold(0.0f64, |m, &w| m.max(w));
+                (0..dims).fold(1.0, |p, _| p * w)
+            }
+        }
+    }
+
     /// [`PointGen::point`] for consecutive indices: `state` (one word per dimension) carries
     /// the Sobol coordinates from point `i − 1` unless `first`, so that a Sobol point costs one
     /// XOR per dimension instead of one per set bit of `i`. The same points, bit for bit.
