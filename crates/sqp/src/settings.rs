@@ -63,6 +63,15 @@ pub struct SqpSettings {
     /// (Oren–Luenberger sizing: the curvature measured along the first step).
     /// Default `true`.
     pub initial_hessian_scaling: bool,
+    /// Restricted self-scaling of the BFGS update (Al-Baali): before every
+    /// update but the first, `B` is multiplied by
+    /// `τ = min(1, max(sᵀy / sᵀBs, 0.01))`, so the update is
+    /// `B ← τ (B − BssᵀB/sᵀBs) + rrᵀ/sᵀr` (Powell damping then measured
+    /// against `τB`). When the curvature measured along the step is smaller
+    /// than `B`'s, every eigenvalue is shrunk at once, instead of the one
+    /// direction `s` per update of plain BFGS, which corrects a too-large `B`
+    /// only slowly; `B` is never enlarged (`τ ≤ 1`). Default `true`.
+    pub bfgs_self_scaling: bool,
     /// Try a second-order correction when the full step is rejected (Maratos effect). Default `true`.
     pub second_order_correction: bool,
     /// Scale objective and constraints by gradient norms at the start point:
@@ -104,6 +113,7 @@ impl Default for SqpSettings {
             min_step_length: 1e-12,
             bfgs_damping: 0.2,
             initial_hessian_scaling: true,
+            bfgs_self_scaling: true,
             second_order_correction: true,
             scaling: true,
             max_gradient: 100.0,
@@ -279,6 +289,7 @@ impl SqpSettingsBuilder {
         min_step_length: f64,
         bfgs_damping: f64,
         initial_hessian_scaling: bool,
+        bfgs_self_scaling: bool,
         second_order_correction: bool,
         scaling: bool,
         max_gradient: f64,

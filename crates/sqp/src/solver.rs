@@ -21,6 +21,14 @@ const ACCEPTABLE_FACTOR: f64 = 100.0;
 /// 2.2e-4.
 const OBJECTIVE_TEST_STATIONARITY_FACTOR: f64 = 10.0;
 
+/// Smallest factor of the restricted self-scaling of the BFGS update
+/// ([`SqpSettings::bfgs_self_scaling`]): a nearly zero `sᵀy > 0` (a step along
+/// which the Lagrangian is almost linear) must not wipe out the curvature `B`
+/// holds in every other direction. Every floor from 0 to 0.1 gives the same
+/// evaluation counts on the 14 Hock–Schittkowski problems (0.2 costs HS006 one
+/// evaluation), so the floor is a safeguard, not a tuned value.
+const SELF_SCALING_FLOOR: f64 = 0.01;
+
 /// Solves `problem` from `x0` (projected onto the bounds first).
 ///
 /// Returns `Err` only for misuse (dimensions, bounds, settings, non-finite
@@ -776,7 +784,8 @@ where
         }
     }
 
-    /// Powell-damped BFGS update `B ← B − BssᵀB/sᵀBs + rrᵀ/sᵀr`.
+    /// Powell-damped, restricted self-scaled BFGS update
+    /// `B ← τ (B − BssᵀB/sᵀBs) + rrᵀ/sᵀr` (`τ = 1` without self-scaling).
     fn bfgs(&self, hess: &mut [f64], sv: &[f64], yv: &[f64], backtracked: bool, first: &mut bool) {
         let n = self.n;
         let ss = dot(sv, sv);
@@ -796,11 +805,23 @@ where
                 }
             }
         }
-        *first = false;
-        let bs: Vec<f64> = (0..n).map(|i| dot(&hess[i * n..(i + 1) * n], sv)).collect();
-        let sbs = dot(sv, &bs);
+        let first_update = std::mem::replace(first, false);
+        let mut bs: Vec<f64> = (0..n).map(|i| dot(&hess[i * n..(i + 1) * n], sv)).collect();
+        let mut sbs = dot(sv, &bs);
         if sbs <= 1e-300 || !sbs.is_finite() {
             return;
+        }
+        if self.settings.bfgs_self_scaling && !first_update && sy > 0.0 {
+            // Restricted self-scaling (Al-Baali): B ← τB with τ ≤ 1 the ratio of
+            // the measured to the modelled curvature along s. The first update
+            // is left to the initial sizing above (an identity that gave an
+            // accepted full step is not shrunk).
+            let tau = (sy / sbs).clamp(SELF_SCALING_FLOOR, 1.0);
+            if tau < 1.0 {
+                hess.iter_mut().for_each(|v| *v *= tau);
+                bs.iter_mut().for_each(|v| *v *= tau);
+                sbs *= tau;
+            }
         }
         let delta = self.settings.bfgs_damping;
         let r: Vec<f64> = if sy < delta * sbs {
