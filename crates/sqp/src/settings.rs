@@ -72,7 +72,9 @@ pub struct SqpSettings {
     /// direction `s` per update of plain BFGS, which corrects a too-large `B`
     /// only slowly; `B` is never enlarged (`τ ≤ 1`). Default `true`.
     pub bfgs_self_scaling: bool,
-    /// Try a second-order correction when the full step is rejected (Maratos effect). Default `true`.
+    /// Try a second-order correction when the full step is rejected (Maratos
+    /// effect); the corrected point is evaluated only when the correction is no
+    /// longer than the step (∞-norm). Default `true`.
     pub second_order_correction: bool,
     /// Scale objective and constraints by gradient norms at the start point:
     /// `s = min(1, max_gradient / ‖∇(·)‖∞)`. Default `true`.

@@ -21,6 +21,13 @@ const ACCEPTABLE_FACTOR: f64 = 100.0;
 /// 2.2e-4.
 const OBJECTIVE_TEST_STATIONARITY_FACTOR: f64 = 10.0;
 
+/// A second-order-correction point is evaluated only when the correction
+/// `d̃ − d` is no longer than the step `d` itself (∞-norm). Near a solution the
+/// correction is `O(‖d‖²)`; a correction longer than the step means the
+/// constraint linearization does not hold at the step's scale, and such a point
+/// (HS007: violation 4.7e3 against 12 at the iterate) is never accepted.
+const SOC_MAX_CORRECTION: f64 = 1.0;
+
 /// Smallest factor of the restricted self-scaling of the BFGS update
 /// ([`SqpSettings::bfgs_self_scaling`]): a nearly zero `sᵀy > 0` (a step along
 /// which the Lagrangian is almost linear) must not wipe out the curvature `B`
@@ -920,7 +927,14 @@ where
                     dl: &dl,
                     du: &du,
                 };
-                if let QpOutcome::Solved(soc) = qp.solve(&data, 0.0) {
+                let soc = match qp.solve(&data, 0.0) {
+                    QpOutcome::Solved(soc) => {
+                        let corr: Vec<f64> = (0..n).map(|j| soc.d[j] - d[j]).collect();
+                        (norm_inf(&corr) <= SOC_MAX_CORRECTION * norm_inf(d)).then_some(soc)
+                    }
+                    _ => None,
+                };
+                if let Some(soc) = soc {
                     let mut xs: Vec<f64> = (0..n).map(|j| pt.x[j] + soc.d[j]).collect();
                     self.project(&mut xs);
                     if let Some(ts) = self.eval_point(&xs) {
