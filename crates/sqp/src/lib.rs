@@ -9,8 +9,8 @@
 //!
 //! (infinite bounds allowed). Each major iteration solves the QP
 //! `min ∇fᵀd + ½ dᵀBd` s.t. the linearized constraints and `l − x ≤ d ≤ u − x`,
-//! where `B` is a Powell-damped BFGS approximation of the Lagrangian Hessian
-//! (kept positive definite). The step is globalized by Armijo backtracking on
+//! where `B` is a Powell-damped, restricted self-scaled BFGS approximation of
+//! the Lagrangian Hessian (kept positive definite). The step is globalized by Armijo backtracking on
 //! the weighted l1 merit function `φ(x) = f(x) + Σ ν_i |c_E,i(x)| + Σ ν_j max(c_I,j(x), 0)`
 //! (Powell's penalty update `ν_i ← max(|λ_i|, (ν_i + |λ_i|)/2)`), with a
 //! second-order correction against the Maratos effect. If the linearized
