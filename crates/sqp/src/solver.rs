@@ -21,6 +21,21 @@ const ACCEPTABLE_FACTOR: f64 = 100.0;
 /// 2.2e-4.
 const OBJECTIVE_TEST_STATIONARITY_FACTOR: f64 = 10.0;
 
+/// A second-order-correction point is evaluated only when the correction
+/// `d̃ − d` is no longer than the step `d` itself (∞-norm). Near a solution the
+/// correction is `O(‖d‖²)`; a correction longer than the step means the
+/// constraint linearization does not hold at the step's scale, and such a point
+/// (HS007: violation 4.7e3 against 12 at the iterate) is never accepted.
+const SOC_MAX_CORRECTION: f64 = 1.0;
+
+/// Smallest factor of the restricted self-scaling of the BFGS update
+/// ([`SqpSettings::bfgs_self_scaling`]): a nearly zero `sᵀy > 0` (a step along
+/// which the Lagrangian is almost linear) must not wipe out the curvature `B`
+/// holds in every other direction. Every floor from 0 to 0.1 gives the same
+/// evaluation counts on the 14 Hock–Schittkowski problems (0.2 costs HS006 one
+/// evaluation), so the floor is a safeguard, not a tuned value.
+const SELF_SCALING_FLOOR: f64 = 0.01;
+
 /// Solves `problem` from `x0` (projected onto the bounds first).
 ///
 /// Returns `Err` only for misuse (dimensions, bounds, settings, non-finite
@@ -776,7 +791,8 @@ where
         }
     }
 
-    /// Powell-damped BFGS update `B ← B − BssᵀB/sᵀBs + rrᵀ/sᵀr`.
+    /// Powell-damped, restricted self-scaled BFGS update
+    /// `B ← τ (B − BssᵀB/sᵀBs) + rrᵀ/sᵀr` (`τ = 1` without self-scaling).
     fn bfgs(&self, hess: &mut [f64], sv: &[f64], yv: &[f64], backtracked: bool, first: &mut bool) {
         let n = self.n;
         let ss = dot(sv, sv);
@@ -796,11 +812,23 @@ where
                 }
             }
         }
-        *first = false;
-        let bs: Vec<f64> = (0..n).map(|i| dot(&hess[i * n..(i + 1) * n], sv)).collect();
-        let sbs = dot(sv, &bs);
+        let first_update = std::mem::replace(first, false);
+        let mut bs: Vec<f64> = (0..n).map(|i| dot(&hess[i * n..(i + 1) * n], sv)).collect();
+        let mut sbs = dot(sv, &bs);
         if sbs <= 1e-300 || !sbs.is_finite() {
             return;
+        }
+        if self.settings.bfgs_self_scaling && !first_update && sy > 0.0 {
+            // Restricted self-scaling (Al-Baali): B ← τB with τ ≤ 1 the ratio of
+            // the measured to the modelled curvature along s. The first update
+            // is left to the initial sizing above (an identity that gave an
+            // accepted full step is not shrunk).
+            let tau = (sy / sbs).clamp(SELF_SCALING_FLOOR, 1.0);
+            if tau < 1.0 {
+                hess.iter_mut().for_each(|v| *v *= tau);
+                bs.iter_mut().for_each(|v| *v *= tau);
+                sbs *= tau;
+            }
         }
         let delta = self.settings.bfgs_damping;
         let r: Vec<f64> = if sy < delta * sbs {
@@ -899,7 +927,14 @@ where
                     dl: &dl,
                     du: &du,
                 };
-                if let QpOutcome::Solved(soc) = qp.solve(&data, 0.0) {
+                let soc = match qp.solve(&data, 0.0) {
+                    QpOutcome::Solved(soc) => {
+                        let corr: Vec<f64> = (0..n).map(|j| soc.d[j] - d[j]).collect();
+                        (norm_inf(&corr) <= SOC_MAX_CORRECTION * norm_inf(d)).then_some(soc)
+                    }
+                    _ => None,
+                };
+                if let Some(soc) = soc {
                     let mut xs: Vec<f64> = (0..n).map(|j| pt.x[j] + soc.d[j]).collect();
                     self.project(&mut xs);
                     if let Some(ts) = self.eval_point(&xs) {
