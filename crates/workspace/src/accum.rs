@@ -261,6 +261,32 @@ impl Sketch {
         }
     }
 
+    /// [`Sketch::add_all`] for values known to be finite, of one sign and within
+    /// `[lo, hi]` (their extremes): the store is grown to their bucket range once, so the
+    /// loop needs no sign test and no growth check. Falls back to `add_all` when `lo` and
+    /// `hi` are not both normal numbers of one sign.
+    pub(crate) fn add_all_within(&mut self, xs: &[f64], cs: &[u64], lo: f64, hi: f64) {
+        let (store, first, last) = if lo >= f64::MIN_POSITIVE && hi.is_finite() {
+            (&mut self.pos, lo, hi)
+        } else if hi <= -f64::MIN_POSITIVE && lo.is_finite() {
+            (&mut self.neg, -hi, -lo)
+        } else {
+            return self.add_all(xs, cs);
+        };
+        let (k, max_bins) = (self.k, self.max_bins);
+        let index = |m: f64| ((m.to_bits() >> (52 - k)) as i64 - (1023i64 << k)) as i32;
+        store.ensure(index(first), index(last));
+        store.collapse(max_bins);
+        let (offset, bias) = (store.offset, 1023i64 << k);
+        let bins = &mut store.bins[..];
+        for (&x, &c) in xs.iter().zip(cs) {
+            debug_assert!(x.abs() >= first && x.abs() <= last);
+            let idx = (((x.to_bits() << 1) >> (53 - k)) as i64 - bias) as i32;
+            // Below `offset` only after a collapse: the lowest bucket holds those.
+            bins[(idx.max(offset) - offset) as usize] += c;
+        }
+    }
+
     /// Adds the buckets of `o` (exactly: the order of merges does not matter).
     pub(crate) fn merge(&mut self, o: &Sketch) {
         self.pos.merge(&o.pos, self.max_bins);
@@ -481,6 +507,38 @@ mod tests {
             prop_assert_eq!((one.pos.offset, &one.pos.bins), (all.pos.offset, &all.pos.bins));
             prop_assert_eq!((one.neg.offset, &one.neg.bins), (all.neg.offset, &all.neg.bins));
             prop_assert_eq!(one.zero, all.zero);
+            // `add_all_within` on the halves, by sign (its fast loop) or mixed (fallback).
+            let mut within = Sketch::new(0.005);
+            for part in [&xs[..h], &xs[h..]] {
+                let off = if part.as_ptr() == xs.as_ptr() { 0 } else { h };
+                let finite: Vec<(f64, u64)> = part
+                    .iter()
+                    .zip(&ws[off..])
+                    .filter(|(x, _)| x.is_finite())
+                    .map(|(&x, &c)| (x, c))
+                    .collect();
+                let (fx, fc): (Vec<f64>, Vec<u64>) = finite.into_iter().unzip();
+                // Positive normals, negative normals (the fast loop), the rest (fallback).
+                let groups: [fn(f64) -> bool; 3] = [
+                    |x| x >= f64::MIN_POSITIVE,
+                    |x| x <= -f64::MIN_POSITIVE,
+                    |x| x.abs() < f64::MIN_POSITIVE,
+                ];
+                for group in groups {
+                    let (sx, sc): (Vec<f64>, Vec<u64>) = fx
+                        .iter()
+                        .zip(&fc)
+                        .filter(|(x, _)| group(**x))
+                        .map(|(&x, &c)| (x, c))
+                        .unzip();
+                    let lo = sx.iter().fold(f64::INFINITY, |m, &x| m.min(x));
+                    let hi = sx.iter().fold(f64::NEG_INFINITY, |m, &x| m.max(x));
+                    within.add_all_within(&sx, &sc, lo, hi);
+                }
+            }
+            prop_assert_eq!((one.pos.offset, &one.pos.bins), (within.pos.offset, &within.pos.bins));
+            prop_assert_eq!((one.neg.offset, &one.neg.bins), (within.neg.offset, &within.neg.bins));
+            prop_assert_eq!(one.zero, within.zero);
         }
     }
 

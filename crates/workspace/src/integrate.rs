@@ -460,12 +460,19 @@ struct Worker<S> {
     state: Vec<u32>,
     out: Vec<f64>,
     /// A chunk's records, metric-major: metric k's value of the j-th positive-weight sample
-    /// at `k · chunk_size + j` (NaN where it was not finite).
+    /// at `k · column_stride(chunk_size) + j` (NaN where it was not finite).
     raw: Vec<f64>,
     /// The chunk's positive sample weights in sample order.
     weights: Vec<f64>,
     /// The same weights as the quantile sketches' integers ([`WeightScale`]).
     counts: Vec<u64>,
+}
+
+/// Distance between two metrics' columns of [`Worker::raw`]: the chunk size plus one cache
+/// line, so that the 16 or so columns, written one value each per sample, do not all map to
+/// the same cache set (a power-of-two stride of 8 KiB would, and evict each other).
+fn column_stride(chunk_size: usize) -> usize {
+    chunk_size + 8
 }
 
 /// Everything one pass (one point set, possibly several replicates) needs.
@@ -515,7 +522,7 @@ impl<I: Integrand> Pass<'_, I> {
             u: vec![0.0; self.free.len()],
             state: vec![0; self.free.len()],
             out: vec![f64::NAN; self.m],
-            raw: vec![f64::NAN; self.m * self.opts.chunk_size],
+            raw: vec![f64::NAN; self.m * column_stride(self.opts.chunk_size)],
             weights: Vec::with_capacity(self.opts.chunk_size),
             counts: Vec::with_capacity(self.opts.chunk_size),
         }
@@ -542,7 +549,7 @@ impl<I: Integrand> Pass<'_, I> {
             weights,
             counts,
         } = st;
-        let cap = self.opts.chunk_size;
+        let cap = column_stride(self.opts.chunk_size);
         weights.clear();
         counts.clear();
         for i in start..end {
@@ -589,8 +596,16 @@ impl<I: Integrand> Pass<'_, I> {
         // Only this thread takes this lock while the pass runs (`Err` would mean a panic of
         // this same thread, which unwinds the pass anyway).
         if let Ok(mut sketches) = self.sketches[slot].lock() {
-            for (sk, column) in sketches.iter_mut().zip(raw.chunks_exact(cap)) {
-                sk.add_all(&column[..np], counts);
+            for ((sk, column), ma) in sketches
+                .iter_mut()
+                .zip(raw.chunks_exact(cap))
+                .zip(&acc.metrics)
+            {
+                if ma.n_nonfinite == 0 {
+                    sk.add_all_within(&column[..np], counts, ma.min, ma.max);
+                } else {
+                    sk.add_all(&column[..np], counts);
+                }
             }
         }
         if let Some(p) = self.opts.progress {
