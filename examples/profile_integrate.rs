@@ -1,7 +1,7 @@
 //! The integrator on one thread (MODE=integrate) or the kernel alone over the same number of
 //! points (MODE=kernel), for instruction counts with callgrind; MODE=trivial, the integrator
 //! with an integrand that costs nothing; MODE=compare, in-process timing of both (minima of
-//! REPS alternating runs). ROBOT=puma for the PUMA 560 with its wrist locked.
+//! REPS alternating runs); MODE=speedup, `integrate` on 1 and 2 threads alike. ROBOT=puma for the PUMA 560 with its wrist locked.
 use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
@@ -85,6 +85,39 @@ fn main() {
             best_k * 1e3,
             best_i * 1e3,
             (best_i / best_k - 1.0) * 100.0
+        );
+    } else if std::env::var("MODE").as_deref() == Ok("speedup") {
+        // In-process 2-thread speed-up: `integrate` on pools of 1 and 2 threads (built once),
+        // alternated REPS times; the minima and their ratio.
+        let reps: usize = std::env::var("REPS")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(10);
+        let f = RobotIntegrand::<3>::new(&model, s.clone(), w);
+        let pools: Vec<rayon::ThreadPool> = [1, 2]
+            .iter()
+            .map(|&t| rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap())
+            .collect();
+        let mut best = [f64::INFINITY; 2];
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            for (b, pool) in best.iter_mut().zip(&pools) {
+                let opts = Options {
+                    pool: Some(pool),
+                    ..Options::default()
+                };
+                let t = std::time::Instant::now();
+                let st =
+                    integrate(&domain, &Weight::default(), &Sampler::sobol(n), &f, &opts).unwrap();
+                *b = b.min(t.elapsed().as_secs_f64());
+                acc += st.total_weight;
+            }
+        }
+        println!(
+            "1 thread {:.3} ms, 2 threads {:.3} ms, speed-up {:.3} ({acc:e})",
+            best[0] * 1e3,
+            best[1] * 1e3,
+            best[0] / best[1]
         );
     } else if std::env::var("MODE").as_deref() == Ok("trivial") {
         // The integrator's own cost: 16 metrics that cost nothing, a realistic conditioning.
