@@ -96,7 +96,12 @@ fn main() {
         let f = RobotIntegrand::<3>::new(&model, s.clone(), w);
         let pools: Vec<rayon::ThreadPool> = [1, 2]
             .iter()
-            .map(|&t| rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap())
+            .map(|&t| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .unwrap()
+            })
             .collect();
         let mut best = [f64::INFINITY; 2];
         let mut acc = 0.0;

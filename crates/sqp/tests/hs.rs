@@ -170,3 +170,32 @@ fn qp_reuse_matches_rebuild() {
         assert!((a.f - b.f).abs() <= 1e-8 * a.f.abs().max(1.0));
     }
 }
+
+/// The goal of the evaluation benchmark (`cargo bench --bench sqp`): over the 14 problems, the
+/// median number of objective evaluations is no higher than SciPy SLSQP's from the same start
+/// points (its counts are recorded with each problem). Counts are deterministic.
+#[test]
+fn median_objective_evaluations_no_higher_than_slsqp() {
+    let median = |mut v: Vec<usize>| {
+        v.sort_unstable();
+        let k = v.len();
+        (v[(k - 1) / 2] + v[k / 2]) as f64 / 2.0
+    };
+    let problems = testproblems::all();
+    let ours: Vec<usize> = problems
+        .iter()
+        .map(|p| {
+            let sol = solve(p, &p.x0, &SqpSettings::default()).unwrap();
+            assert_eq!(sol.status, SqpStatus::Converged, "{}", p.name);
+            sol.evaluations.objective
+        })
+        .collect();
+    let slsqp: Vec<usize> = problems.iter().map(|p| p.slsqp_nfev).collect();
+    assert_eq!(problems.len(), 14);
+    assert!(
+        median(ours.clone()) <= median(slsqp.clone()),
+        "median evaluations {} (ours {ours:?}) against SLSQP's {}",
+        median(ours.clone()),
+        median(slsqp)
+    );
+}
