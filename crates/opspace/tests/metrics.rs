@@ -667,6 +667,41 @@ proptest! {
     }
 }
 
+proptest! {
+    /// The same for the 6-D task of the PUMA 560 (all six joints), where the certificate is
+    /// taken from Λ and the mass matrix after Λ is formed: the flag equals the exact test's
+    /// and Λ agrees bit for bit, at thresholds that make a good share of the workspace
+    /// singular and at the default, half of the cases close to the wrist singularity.
+    #[test]
+    fn lambda_certificate_agrees_with_exact_for_six_rows(
+        u in proptest::collection::vec(0.0f64..1.0, 6),
+        wrist in -5.0f64..0.0,
+        near_wrist_singularity in proptest::bool::ANY,
+        ratio in prop_oneof![Just(1e-4), Just(1e-3), Just(0.02), Just(0.05), Just(0.2)],
+    ) {
+        let model = load("puma560/puma560.urdf", "link6", &[]);
+        let mut q = mid_config(&model, &u);
+        if near_wrist_singularity {
+            // θ5 = ±10^wrist: σ_min/σ_max sweeps decades across the thresholds.
+            q[4] = 10f64.powf(wrist).copysign(u[4] - 0.5);
+        }
+        let s = Settings::default().with_singular_ratio(ratio);
+        let full = eval::<6>(&model, &q, &[0.0; 6], &s);
+        let mut data = Data::new(&model);
+        let mut m = Metrics::<f64, 6>::new(&model);
+        evaluate(&model, &mut data, &mut m, &s, &CostWeights::default(), &q, &[0.0; 6], Request::lambda());
+        prop_assert_eq!(m.flags.kinematic_singularity, full.flags.kinematic_singularity);
+        prop_assert_eq!(m.computed.lambda, full.computed.lambda);
+        if m.computed.lambda {
+            prop_assert_eq!(m.lambda, full.lambda);
+            prop_assert_eq!(m.lambda_inv, full.lambda_inv);
+        } else {
+            prop_assert!(m.computed.conditioning && m.conditioning < ratio);
+            prop_assert_eq!(m.conditioning, full.conditioning);
+        }
+    }
+}
+
 /// With two of the four joints saturated at full speed (Nv_i = 0), Ev (3×4) has rank 2: its
 /// smallest singular value is exactly 0 and κ(Ev) = ∞, not the rounding noise the Gram
 /// route leaves (~√ε σ_max, κ ~ 1e8); the other singular values stay those of the two
