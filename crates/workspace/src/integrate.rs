@@ -289,17 +289,34 @@ impl MetricAcc {
     }
 
     /// The chunk's moments, extremes and non-finite counts from its records `raw` (one per
-    /// positive-weight sample, NaN where the value was not finite) and their sample weights:
+    /// positive-weight sample, as the integrand returned them; a non-finite one is set to NaN
+    /// and its sample marked in `bad`) and their sample weights:
     /// two passes (weighted mean, then Σ a (x − mean)²), the most accurate way and free of
     /// per-sample divisions; `squared` also forms the moments with weights a². Sums run in
     /// [`LANES`] interleaved partial sums (a fixed order, so still deterministic) to break
     /// the floating-point dependency chain. Without NaN records the weight sums are the
     /// chunk's (`tot`) and the loops need no masking.
-    fn summarize_chunk(&mut self, raw: &[f64], weights: &[f64], tot: &ChunkWeights, squared: bool) {
-        let n = raw.len().min(weights.len());
+    fn summarize_chunk(
+        &mut self,
+        raw: &mut [f64],
+        bad: &mut [bool],
+        weights: &[f64],
+        tot: &ChunkWeights,
+        squared: bool,
+    ) {
+        let n = raw.len().min(weights.len()).min(bad.len());
+        let n_bad = raw[..n].iter().filter(|x| !x.is_finite()).count() as u64;
+        if n_bad > 0 {
+            // Non-finite records become NaN (which the loops below mask) and mark their sample.
+            for (x, b) in raw[..n].iter_mut().zip(bad.iter_mut()) {
+                if !x.is_finite() {
+                    *x = f64::NAN;
+                    *b = true;
+                }
+            }
+        }
         let (raw, weights) = (&raw[..n], &weights[..n]);
         let split = n / LANES * LANES;
-        let n_bad = raw.iter().filter(|x| x.is_nan()).count() as u64;
         // Extremes in lanes; a comparison with NaN is false, so NaN records are skipped.
         let (mut lo, mut hi) = ([f64::INFINITY; LANES], [f64::NEG_INFINITY; LANES]);
         let (w, w2, w_bad, s, s2) = if n_bad == 0 {
@@ -460,12 +477,14 @@ struct Worker<S> {
     state: Vec<u32>,
     out: Vec<f64>,
     /// A chunk's records, metric-major: metric k's value of the j-th positive-weight sample
-    /// at `k · column_stride(chunk_size) + j` (NaN where it was not finite).
+    /// at `k · column_stride(chunk_size) + j` (set to NaN by the summary where not finite).
     raw: Vec<f64>,
     /// The chunk's positive sample weights in sample order.
     weights: Vec<f64>,
     /// The same weights as the quantile sketches' integers ([`WeightScale`]).
     counts: Vec<u64>,
+    /// Per positive-weight sample of a chunk: whether some metric value was not finite.
+    bad: Vec<bool>,
 }
 
 /// Distance between two metrics' columns of [`Worker::raw`]: the chunk size plus one cache
@@ -525,6 +544,7 @@ impl<I: Integrand> Pass<'_, I> {
             raw: vec![f64::NAN; self.m * column_stride(self.opts.chunk_size)],
             weights: Vec::with_capacity(self.opts.chunk_size),
             counts: Vec::with_capacity(self.opts.chunk_size),
+            bad: vec![false; self.opts.chunk_size],
         }
     }
 
@@ -548,6 +568,7 @@ impl<I: Integrand> Pass<'_, I> {
             raw,
             weights,
             counts,
+            bad,
         } = st;
         let cap = column_stride(self.opts.chunk_size);
         weights.clear();
@@ -579,18 +600,18 @@ impl<I: Integrand> Pass<'_, I> {
             acc.weight.add(a);
             weights.push(a);
             counts.push(self.scale.count(a));
-            let mut any_nonfinite = false;
             for (column, &x) in raw.chunks_exact_mut(cap).zip(out.iter()) {
-                let finite = x.is_finite();
-                any_nonfinite |= !finite;
-                column[j] = if finite { x } else { f64::NAN };
+                column[j] = x;
             }
-            acc.n_nonfinite += u64::from(any_nonfinite);
         }
         let np = weights.len();
         let tot = ChunkWeights::new(weights);
-        for (ma, column) in acc.metrics.iter_mut().zip(raw.chunks_exact(cap)) {
-            ma.summarize_chunk(&column[..np], weights, &tot, self.need_sq);
+        bad[..np].fill(false);
+        for (ma, column) in acc.metrics.iter_mut().zip(raw.chunks_exact_mut(cap)) {
+            ma.summarize_chunk(&mut column[..np], bad, weights, &tot, self.need_sq);
+        }
+        if acc.metrics.iter().any(|m| m.n_nonfinite > 0) {
+            acc.n_nonfinite = bad[..np].iter().filter(|&&b| b).count() as u64;
         }
         let slot = rayon::current_thread_index().unwrap_or(0) % self.sketches.len();
         // Only this thread takes this lock while the pass runs (`Err` would mean a panic of
