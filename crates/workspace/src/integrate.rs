@@ -729,8 +729,11 @@ fn validate_options(o: &Options<'_>) -> Result<()> {
 /// Integrated-out dimensions of `domain` are not sampled (the integrand sees their fixed
 /// value). Samples are generated and evaluated in chunks of [`Options::chunk_size`] in
 /// parallel (one integrand scratch per worker task), each chunk reduced into its own
-/// accumulator, and the accumulators folded in chunk order: the result is bit-for-bit the
-/// same for any number of threads, and memory does not grow with the number of samples.
+/// accumulator, and the accumulators folded in chunk order; each thread adds its chunks to
+/// its own quantile sketches, whose integer bucket sums merge exactly. The result is
+/// bit-for-bit the same for any number of threads, and memory does not grow with the number
+/// of samples. On a cancelled (partial) run the quantiles may also count the samples of up to
+/// one wave of chunks after the first cancelled one, which the moments leave out.
 /// The points are a pure function of (sampler, domain, replicates), so repeated calls use
 /// the same points.
 ///

@@ -19,8 +19,10 @@
 //!   cancellation and progress reporting through [`Options`].
 //!
 //! Quantiles come from a weighted DDSketch: relative accuracy [`Options::quantile_accuracy`]
-//! (default 0.5 %) on the value of the weighted lower quantile of the samples, deterministic
-//! and memory-bounded.
+//! (default 0.5 %) on the value of the weighted lower quantile of the samples, memory-bounded.
+//! Its buckets sum sample weights as integers (scaled to 2^k of the largest weight, k ≤ 52
+//! chosen so a pass cannot overflow), so each thread fills its own sketch and the merged one
+//! is the same for any thread count and chunk order.
 //!
 //! ```
 //! use artisan_workspace::{integrate, Domain, FnIntegrand, Options, SampleInfo, Sampler, Weight};
