@@ -274,18 +274,30 @@ fn gram_of_rows<T: Scalar, const M: usize>(
 ) -> SMatrix<T, M, M> {
     let mut g = SMatrix::<T, M, M>::zeros();
     for row in rows {
-        for c in 0..M {
-            for a in c..M {
-                g[(a, c)] += row[a] * row[c];
-            }
+        add_outer_lower(&mut g, &row);
+    }
+    mirror_lower(&mut g);
+    g
+}
+
+/// g += r rᵀ on the lower triangle of g (the upper is left alone).
+#[inline]
+fn add_outer_lower<T: Scalar, const M: usize>(g: &mut SMatrix<T, M, M>, r: &SVector<T, M>) {
+    for c in 0..M {
+        for a in c..M {
+            g[(a, c)] += r[a] * r[c];
         }
     }
+}
+
+/// Copies the lower triangle of g onto its upper triangle.
+#[inline]
+fn mirror_lower<T: Scalar, const M: usize>(g: &mut SMatrix<T, M, M>) {
     for c in 0..M {
         for a in c + 1..M {
             g[(c, a)] = g[(a, c)];
         }
     }
-    g
 }
 
 /// Bᵀ B for an n×m matrix B (m×m, symmetric).
@@ -529,18 +541,9 @@ pub fn evaluate<T: Scalar, const M: usize>(
         }
         row *= rd[i];
         out.y[i] = row;
-        // Lower triangle only (symmetric), mirrored below.
-        for c in 0..M {
-            for a in c..M {
-                lambda_inv[(a, c)] += row[a] * row[c];
-            }
-        }
+        add_outer_lower(&mut lambda_inv, &row);
     }
-    for c in 0..M {
-        for a in c + 1..M {
-            lambda_inv[(c, a)] = lambda_inv[(a, c)];
-        }
-    }
+    mirror_lower(&mut lambda_inv);
     out.lambda_inv = lambda_inv;
     if req.jbar || req.polytope || req.accel {
         // Back substitution Lᵀ Eᵀ = Y.
