@@ -109,6 +109,10 @@ fn main() {
             for (b, pool) in best.iter_mut().zip(&pools) {
                 let opts = Options {
                     pool: Some(pool),
+                    chunk_size: std::env::var("CHUNK")
+                        .ok()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(artisan_workspace::DEFAULT_CHUNK_SIZE),
                     ..Options::default()
                 };
                 let t = std::time::Instant::now();

@@ -414,6 +414,7 @@ pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SM
 /// X = L⁻¹ (unit lower triangular) and 1/D for the factorization A = L D Lᵀ of a symmetric
 /// positive-definite matrix, so that A⁻¹ = Xᵀ D⁻¹ X; `None` when a pivot is not > 0
 /// (Sylvester: A is then not positive definite). No square roots; one division per pivot.
+#[inline(always)]
 fn ldl_inverse_factor<T: Scalar, const M: usize>(
     a: &SMatrix<T, M, M>,
 ) -> Option<(SMatrix<T, M, M>, SVector<T, M>)> {
