@@ -640,50 +640,31 @@ impl<I: Integrand> Pass<'_, I> {
         let mut acc = Acc::new(self.m);
         let mut reps = vec![vec![Moments::default(); self.m]; self.gens.len()];
         let total = self.chunks_per_rep * self.gens.len() as u64;
-        // Chunks are computed in parallel waves and folded strictly in chunk order, so the
-        // result is independent of the thread count. The fold of one wave overlaps the
-        // computation of the next (memory holds two waves).
+        // Chunks are computed in parallel waves and their statistics folded in chunk order, so
+        // the result is independent of the thread count; memory holds one wave. A cancelled
+        // chunk makes the run partial: the chunks of its wave that were computed are still
+        // folded (their values are in the threads' sketches too), no further wave starts.
         let wave = (rayon::current_num_threads() as u64 * 16).max(16);
-        let compute = |start: u64| -> Vec<Option<(usize, Acc)>> {
+        let mut partial = false;
+        let mut start = 0;
+        while start < total && !partial {
             let end = (start + wave).min(total);
-            (start..end)
+            let results: Vec<Option<(usize, Acc)>> = (start..end)
                 .into_par_iter()
                 .map_init(|| self.worker(), |st, ci| self.chunk(st, ci))
-                .collect()
-        };
-        // Folds one wave; `false` when it met a cancelled chunk (the rest is dropped).
-        let fold =
-            |results: Vec<Option<(usize, Acc)>>, acc: &mut Acc, reps: &mut [Vec<Moments>]| {
-                for r in results {
-                    let Some((k, a)) = r else {
-                        return false;
-                    };
-                    for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
-                        rm.merge(&am.mom);
-                    }
-                    acc.merge(&a);
+                .collect();
+            for r in results {
+                let Some((k, a)) = r else {
+                    partial = true;
+                    continue;
+                };
+                for (rm, am) in reps[k].iter_mut().zip(&a.metrics) {
+                    rm.merge(&am.mom);
                 }
-                true
-            };
-        let mut start = 0;
-        let mut pending = (start < total).then(|| compute(start));
-        start += wave;
-        let mut partial = false;
-        while let Some(results) = pending.take() {
-            let next = start;
-            let (complete, computed) = rayon::join(
-                || fold(results, &mut acc, &mut reps),
-                || (next < total).then(|| compute(next)),
-            );
-            start += wave;
-            if !complete {
-                partial = true;
-                break;
+                acc.merge(&a);
             }
-            pending = computed;
+            start = end;
         }
-        // On a cancelled run the sketches may also hold chunks computed after the first
-        // cancelled one, which the moments dropped (at most one wave).
         let mut sketches = vec![Sketch::new(self.opts.quantile_accuracy); self.m];
         for slot in &self.sketches {
             if let Ok(worker) = slot.lock() {
@@ -732,8 +713,7 @@ fn validate_options(o: &Options<'_>) -> Result<()> {
 /// accumulator, and the accumulators folded in chunk order; each thread adds its chunks to
 /// its own quantile sketches, whose integer bucket sums merge exactly. The result is
 /// bit-for-bit the same for any number of threads, and memory does not grow with the number
-/// of samples. On a cancelled (partial) run the quantiles may also count the samples of up to
-/// one wave of chunks after the first cancelled one, which the moments leave out.
+/// of samples. A cancelled (partial) run reports the chunks it completed.
 /// The points are a pure function of (sampler, domain, replicates), so repeated calls use
 /// the same points.
 ///

@@ -510,7 +510,7 @@ fn integrating_out_an_irrelevant_dimension_gives_the_same_mean() {
 // ---------------------------------------------------------------- cancellation, progress
 
 #[test]
-fn cancellation_returns_partial_prefix() {
+fn cancellation_returns_a_partial_result() {
     let d = robot_domain();
     let f = robot_like();
     let cancel = AtomicBool::new(false);
