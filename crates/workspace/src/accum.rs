@@ -160,6 +160,13 @@ impl WeightScale {
     }
 }
 
+/// The bucket of the value with bits `bits` at k mantissa bits: the exponent and top k
+/// mantissa bits of its magnitude (the sign bit shifted out), minus the bias 1023·2^k.
+#[inline(always)]
+fn bucket_index(bits: u64, k: u32) -> i32 {
+    (((bits << 1) >> (53 - k)) as i64 - (1023i64 << k)) as i32
+}
+
 /// Weighted DDSketch (Masson, Rim, Lee 2019) with a bit-level logarithmic mapping: a value
 /// `x > 0` goes to bucket `i = bits(x) >> (52 − k)`, i.e. `2^k·f(x)` rounded down with the
 /// linearly interpolated logarithm f(x) = e + (μ − 1) for x = μ·2^e (the exponent and the top
@@ -200,10 +207,12 @@ impl Sketch {
         }
     }
 
-    /// Bucket of a positive normal value: its exponent and top k mantissa bits (biased).
+    /// Bucket of |x| for a normal value x: its exponent and top k mantissa bits (unbiased),
+    /// from the bits with the sign dropped. A zero, subnormal, infinite or NaN value maps
+    /// below or above every bucket of a normal value.
     #[inline]
-    fn index(&self, m: f64) -> i32 {
-        ((m.to_bits() >> (52 - self.k)) as i64 - (1023i64 << self.k)) as i32
+    fn index(&self, x: f64) -> i32 {
+        bucket_index(x.to_bits(), self.k)
     }
 
     /// Adds the finite value `x` with integer weight `c`.
@@ -213,10 +222,10 @@ impl Sketch {
         if m < f64::MIN_POSITIVE {
             self.zero += c;
         } else if x > 0.0 {
-            let i = self.index(m);
+            let i = self.index(x);
             self.pos.add(i, c, self.max_bins);
         } else {
-            let i = self.index(m);
+            let i = self.index(x);
             self.neg.add(i, c, self.max_bins);
         }
     }
@@ -232,14 +241,12 @@ impl Sketch {
             // otherwise alias the fields and force reloads).
             let (k, pos_offset, neg_offset) = (self.k, self.pos.offset, self.neg.offset);
             let (pos, neg) = (&mut self.pos.bins[..], &mut self.neg.bins[..]);
-            let bias = 1023i64 << k;
             while i < n {
-                // Exponent and top k mantissa bits of |x|; the sign bit picks the store. A
-                // zero, subnormal, infinite or NaN value maps below or above every bucket a
-                // store can hold (stores only hold buckets of normal values), so it leaves
-                // the fast path for `add`.
+                // The sign bit picks the store. A zero, subnormal, infinite or NaN value has
+                // no bucket a store can hold (stores only hold buckets of normal values), so
+                // it leaves the fast path for `add`.
                 let bits = xs[i].to_bits();
-                let idx = (((bits << 1) >> (53 - k)) as i64 - bias) as i32;
+                let idx = bucket_index(bits, k);
                 let (bins, offset) = if bits >> 63 == 0 {
                     (&mut *pos, pos_offset)
                 } else {
@@ -274,14 +281,16 @@ impl Sketch {
             return self.add_all(xs, cs);
         };
         let (k, max_bins) = (self.k, self.max_bins);
-        let index = |m: f64| ((m.to_bits() >> (52 - k)) as i64 - (1023i64 << k)) as i32;
-        store.ensure(index(first), index(last));
+        store.ensure(
+            bucket_index(first.to_bits(), k),
+            bucket_index(last.to_bits(), k),
+        );
         store.collapse(max_bins);
-        let (offset, bias) = (store.offset, 1023i64 << k);
+        let offset = store.offset;
         let bins = &mut store.bins[..];
         for (&x, &c) in xs.iter().zip(cs) {
             debug_assert!(x.abs() >= first && x.abs() <= last);
-            let idx = (((x.to_bits() << 1) >> (53 - k)) as i64 - bias) as i32;
+            let idx = bucket_index(x.to_bits(), k);
             // Below `offset` only after a collapse: the lowest bucket holds those.
             bins[(idx.max(offset) - offset) as usize] += c;
         }
