@@ -356,15 +356,16 @@ fn wjjw_of<T: Scalar, const M: usize>(out: &Metrics<T, M>, length: T) -> SMatrix
     wjjw
 }
 
-/// The exact singular values of WJ, r(q) = σ_min/σ_max and κ(J) into `out`; `true` (with the
-/// flag set) when the configuration is singular or the task has more rows than joints.
+/// The exact singular values of WJ from `wjjw` = W J Jᵀ W, r(q) = σ_min/σ_max and κ(J) into
+/// `out`; `true` (with the flag set) when the configuration is singular or the task has more
+/// rows than joints.
 fn exact_conditioning<T: Scalar, const M: usize>(
     out: &mut Metrics<T, M>,
-    length: T,
+    wjjw: &SMatrix<T, M, M>,
     ratio: T,
     n: usize,
 ) -> bool {
-    let s2 = symmetric_eigenvalues(&wjjw_of(out, length));
+    let s2 = symmetric_eigenvalues(wjjw);
     out.sigma_j = s2.map(|x| if x > T::zero() { x.sqrt() } else { T::zero() });
     let (smin, smax) = (out.sigma_j[0], out.sigma_j[M - 1]);
     out.conditioning = if smax > T::zero() {
@@ -509,10 +510,10 @@ pub fn evaluate<T: Scalar, const M: usize>(
     let ratio: T = lit(settings.singular_ratio);
     let deferred = M > 3 && req.lambda && !req.conditioning && n >= M;
     if !deferred {
-        let certified = n >= M
-            && !req.conditioning
-            && certainly_well_conditioned(&wjjw_of(out, length), ratio * ratio);
-        if !certified && exact_conditioning(out, length, ratio, n) {
+        let wjjw = wjjw_of(out, length);
+        let certified =
+            n >= M && !req.conditioning && certainly_well_conditioned(&wjjw, ratio * ratio);
+        if !certified && exact_conditioning(out, &wjjw, ratio, n) {
             return;
         }
     }
@@ -525,7 +526,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
     crba(model, data);
     if cholesky(data).is_err() {
         if deferred {
-            exact_conditioning(out, length, ratio, n);
+            exact_conditioning(out, &wjjw_of(out, length), ratio, n);
         }
         out.flags.mass_matrix_singular = true;
         return;
@@ -566,7 +567,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
         // Λ = (Λ⁻¹)⁻¹; Λ⁻¹ is positive definite when J has full rank and A is.
         let Some(lambda) = spd_inverse(&out.lambda_inv) else {
             if deferred {
-                exact_conditioning(out, length, ratio, n);
+                exact_conditioning(out, &wjjw_of(out, length), ratio, n);
             }
             out.flags.kinematic_singularity = true;
             return;
@@ -575,11 +576,13 @@ pub fn evaluate<T: Scalar, const M: usize>(
         if deferred {
             // Falls back to the bound on G (tighter, and dearer), then to the exact test.
             let kappa_a = kappa_mass_matrix_bound(model, data);
-            if !lambda_certifies_conditioning(out, kappa_a, length, ratio)
-                && !certainly_well_conditioned(&wjjw_of(out, length), ratio * ratio)
-                && exact_conditioning(out, length, ratio, n)
-            {
-                return;
+            if !lambda_certifies_conditioning(out, kappa_a, length, ratio) {
+                let wjjw = wjjw_of(out, length);
+                if !certainly_well_conditioned(&wjjw, ratio * ratio)
+                    && exact_conditioning(out, &wjjw, ratio, n)
+                {
+                    return;
+                }
             }
         }
         out.mean_effective_inertia = out.lambda.trace() / lit(M as f64);
