@@ -59,6 +59,16 @@ fn eval<const M: usize>(
     qd: &[f64],
     settings: &Settings,
 ) -> Metrics<f64, M> {
+    eval_request(model, q, qd, settings, Request::all())
+}
+
+fn eval_request<const M: usize>(
+    model: &Model,
+    q: &[f64],
+    qd: &[f64],
+    settings: &Settings,
+    request: Request,
+) -> Metrics<f64, M> {
     let mut data = Data::new(model);
     let mut m = Metrics::<f64, M>::new(model);
     evaluate(
@@ -69,9 +79,36 @@ fn eval<const M: usize>(
         &CostWeights::default(),
         q,
         qd,
-        Request::all(),
+        request,
     );
     m
+}
+
+/// `Request::lambda()` (cheap singularity test) against `Request::all()` (exact test) at q:
+/// the same flag and, where Λ is computed, the same Λ and Λ⁻¹ bit for bit; where it is not,
+/// the exact conditioning below the threshold.
+fn lambda_request_agrees_with_all<const M: usize>(
+    model: &Model,
+    q: &[f64],
+    s: &Settings,
+) -> Result<(), TestCaseError> {
+    let qd = vec![0.0; model.nq()];
+    let full = eval::<M>(model, q, &qd, s);
+    let m = eval_request::<M>(model, q, &qd, s, Request::lambda());
+    prop_assert_eq!(
+        m.flags.kinematic_singularity,
+        full.flags.kinematic_singularity
+    );
+    prop_assert_eq!(m.computed.lambda, full.computed.lambda);
+    if m.computed.lambda {
+        prop_assert_eq!(m.lambda, full.lambda);
+        prop_assert_eq!(m.lambda_inv, full.lambda_inv);
+        prop_assert!(!m.computed.spectrum);
+    } else {
+        prop_assert!(m.computed.conditioning && m.conditioning < s.singular_ratio);
+        prop_assert_eq!(m.conditioning, full.conditioning);
+    }
+    Ok(())
 }
 
 fn jac<const M: usize>(m: &Metrics<f64, M>) -> DMatrix<f64> {
@@ -651,19 +688,7 @@ proptest! {
     fn cheap_singularity_test_agrees_with_exact(u in proptest::collection::vec(0.0f64..1.0, 4)) {
         let model = artisan();
         let q = mid_config(&model, &u);
-        let s = Settings::default().with_singular_ratio(0.1);
-        let full = eval::<3>(&model, &q, &[0.0; 4], &s);
-        let mut data = Data::new(&model);
-        let mut m = Metrics::<f64, 3>::new(&model);
-        evaluate(&model, &mut data, &mut m, &s, &CostWeights::default(), &q, &[0.0; 4], Request::lambda());
-        prop_assert_eq!(m.flags.kinematic_singularity, full.flags.kinematic_singularity);
-        prop_assert_eq!(m.computed.lambda, full.computed.lambda);
-        if m.computed.lambda {
-            prop_assert_eq!(m.lambda, full.lambda);
-            prop_assert!(!m.computed.spectrum);
-        } else {
-            prop_assert!(m.computed.conditioning && m.conditioning < 0.1);
-        }
+        lambda_request_agrees_with_all::<3>(&model, &q, &Settings::default().with_singular_ratio(0.1))?;
     }
 }
 
@@ -685,20 +710,7 @@ proptest! {
             // θ5 = ±10^wrist: σ_min/σ_max sweeps decades across the thresholds.
             q[4] = 10f64.powf(wrist).copysign(u[4] - 0.5);
         }
-        let s = Settings::default().with_singular_ratio(ratio);
-        let full = eval::<6>(&model, &q, &[0.0; 6], &s);
-        let mut data = Data::new(&model);
-        let mut m = Metrics::<f64, 6>::new(&model);
-        evaluate(&model, &mut data, &mut m, &s, &CostWeights::default(), &q, &[0.0; 6], Request::lambda());
-        prop_assert_eq!(m.flags.kinematic_singularity, full.flags.kinematic_singularity);
-        prop_assert_eq!(m.computed.lambda, full.computed.lambda);
-        if m.computed.lambda {
-            prop_assert_eq!(m.lambda, full.lambda);
-            prop_assert_eq!(m.lambda_inv, full.lambda_inv);
-        } else {
-            prop_assert!(m.computed.conditioning && m.conditioning < ratio);
-            prop_assert_eq!(m.conditioning, full.conditioning);
-        }
+        lambda_request_agrees_with_all::<6>(&model, &q, &Settings::default().with_singular_ratio(ratio))?;
     }
 }
 
