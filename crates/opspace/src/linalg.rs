@@ -341,14 +341,14 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
         return false;
     }
     if M == 3 {
-        // tr G⁻¹ = tr adj(G) / det G: the test needs no division.
-        let (c, det) = adjugate3(g);
-        return det > T::zero()
-            && det.is_finite()
-            && c[0][0] > T::zero()
-            && c[1][1] > T::zero()
+        // tr G⁻¹ = g₀₀ tr adj(G) / (g₀₀ det G): the test needs no division.
+        let (c, g00_det) = adjugate3(g);
+        let g00 = g[(0, 0)];
+        return g00 > T::zero()
             && c[2][2] > T::zero()
-            && (ratio2 + ratio2) * tr * (c[0][0] + c[1][1] + c[2][2]) <= det;
+            && g00_det > T::zero()
+            && g00_det.is_finite()
+            && (ratio2 + ratio2) * tr * g00 * (c[0][0] + c[1][1] + c[2][2]) <= g00_det;
     }
     // tr G⁻¹ = Σ_k (1/d_k) Σ_j X_kj² for G⁻¹ = Xᵀ D⁻¹ X.
     let Some((x, dinv)) = ldl_inverse_factor(g) else {
@@ -365,31 +365,17 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
     tr_inv.is_finite() && (ratio2 + ratio2) * tr * tr_inv <= T::one()
 }
 
-/// The adjugate (cofactor matrix) and determinant of the symmetric 3×3 matrix in the top-left
-/// corner of `a` (used only with M = 3).
-#[inline]
-fn adjugate3<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> ([[T; 3]; 3], T) {
-    let m = |r: usize, c: usize| a[(r, c)];
-    let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
-    let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
-    let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
-    let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
-    let c12 = m(0, 1) * m(0, 2) - m(0, 0) * m(1, 2);
-    let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
-    let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
-    ([[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]], det)
-}
-
 /// The inverse of a symmetric positive-definite m×m matrix, `None` when it is not positive
-/// definite (a pivot ≤ 0) or not finite: m = 3 by the adjugate over the determinant (one
-/// division, Sylvester's leading minors as the test), other m by LDLᵀ (no square roots).
+/// definite (a pivot ≤ 0) or not finite: m = 3 by its adjugate over the determinant (one
+/// division; Sylvester's leading minors as the test; the determinant as in [`adjugate3`]),
+/// other m by LDLᵀ (no square roots). The error is O(ε κ) in both, like a Cholesky inverse's.
 pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
     let inv = if M == 3 {
-        let (c, det) = adjugate3(a);
-        if !(a[(0, 0)] > T::zero() && c[2][2] > T::zero() && det > T::zero() && det.is_finite()) {
+        let (c, a00_det) = adjugate3(a);
+        if !(a[(0, 0)] > T::zero() && c[2][2] > T::zero() && a00_det > T::zero()) {
             return None;
         }
-        let r = T::one() / det;
+        let r = a[(0, 0)] / a00_det;
         SMatrix::<T, M, M>::from_fn(|i, j| c[i][j] * r)
     } else {
         // A⁻¹ = Xᵀ D⁻¹ X with X = L⁻¹.
@@ -409,6 +395,25 @@ pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SM
     };
     // For a positive-definite result |A⁻¹_ij| ≤ √(A⁻¹_ii A⁻¹_jj): finite diagonals suffice.
     (0..M).all(|k| inv[(k, k)].is_finite()).then_some(inv)
+}
+
+/// The adjugate (cofactor matrix) of the symmetric 3×3 matrix in the top-left corner of `a`
+/// (M = 3) and a₀₀ det A, which is positive iff A is positive definite once a₀₀ > 0 and
+/// c₂₂ > 0 (Sylvester). The determinant is taken from the Desnanot–Jacobi identity
+/// a₀₀ det A = c₁₁c₂₂ − c₁₂², whose rounding error is that of the last LDLᵀ pivot
+/// (O(ε a₂₂) relative to d₂, as c₂₂ = d₀d₁ and a₀₀ det A = d₀²d₁d₂): the cofactor expansion
+/// Σ a₀ⱼc₀ⱼ cancels down to O(ε λ_max³) and loses every digit when two eigenvalues are small.
+#[inline(always)]
+fn adjugate3<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> ([[T; 3]; 3], T) {
+    let m = |r: usize, c: usize| a[(r, c)];
+    let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(1, 2);
+    let c01 = m(0, 2) * m(1, 2) - m(0, 1) * m(2, 2);
+    let c02 = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+    let c11 = m(0, 0) * m(2, 2) - m(0, 2) * m(0, 2);
+    let c12 = m(0, 1) * m(0, 2) - m(0, 0) * m(1, 2);
+    let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+    let a00_det = c11 * c22 - c12 * c12;
+    ([[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]], a00_det)
 }
 
 /// X = L⁻¹ (unit lower triangular) and 1/D for the factorization A = L D Lᵀ of a symmetric

@@ -681,6 +681,22 @@ proptest! {
         }
     }
 
+    /// The SPD inverse is as accurate as a Cholesky inverse on ill-conditioned matrices
+    /// (κ up to 1e12, the eigenvalues between the extremes spread at random, so often two of
+    /// three are small), rows 3..6 scaled as in a 6-D Λ⁻¹ (linear and angular rows in other
+    /// units): error ≤ 4 ε κ (measured ≤ 0.8 ε κ). The 3×3 determinant by cofactor expansion
+    /// fails this by up to 1e8 (and then calls positive-definite matrices indefinite).
+    #[test]
+    fn spd_inverse_accurate_when_ill_conditioned(
+        v in proptest::collection::vec(-1.0f64..1.0, 36),
+        logs in proptest::collection::vec(0.0f64..1.0, 6),
+        log_kappa in 0.0f64..12.0,
+        log_scale in -3.0f64..3.0,
+    ) {
+        spd_inverse_error_within::<3>(&v, &logs, log_kappa, 0.0)?;
+        spd_inverse_error_within::<6>(&v, &logs, log_kappa, log_scale)?;
+    }
+
     /// The singularity flag of a request without the conditioning group (cheap certificate)
     /// equals the flag of the exact test, and the results it computes agree bit for bit,
     /// over configurations that include near-singular ones (threshold raised to 0.1).
@@ -735,4 +751,35 @@ fn saturated_joints_make_ev_exactly_rank_deficient() {
     assert!((m.sigma_ev[2] - hi).abs() <= 1e-12 * hi);
     assert!((m.sigma_ev[1] - lo).abs() <= 1e-9 * hi);
     assert!((m.norm_ev - hi).abs() <= 1e-12 * hi);
+}
+
+/// `spd_inverse` of Q D Qᵀ (Q from the QR of `v`, D from 1 down to 10^-log_kappa) with rows
+/// and columns ≥ 3 scaled by 10^log_scale, against nalgebra's Cholesky inverse.
+fn spd_inverse_error_within<const M: usize>(
+    v: &[f64],
+    logs: &[f64],
+    log_kappa: f64,
+    log_scale: f64,
+) -> Result<(), TestCaseError> {
+    let qd = DMatrix::<f64>::from_fn(M, M, |i, j| v[i * M + j]).qr().q();
+    let q = SMatrix::<f64, M, M>::from_fn(|i, j| qd[(i, j)]);
+    let mut d = SVector::<f64, M>::from_fn(|i, _| 10f64.powf(-log_kappa * logs[i]));
+    d[0] = 1.0;
+    d[M - 1] = 10f64.powf(-log_kappa);
+    let s = SVector::<f64, M>::from_fn(|i, _| if i < 3 { 1.0 } else { 10f64.powf(log_scale) });
+    let a0 = q * SMatrix::<f64, M, M>::from_diagonal(&d) * q.transpose();
+    let a = SMatrix::<f64, M, M>::from_fn(|i, j| a0[(i, j)] * s[i] * s[j]);
+    let reference = a.cholesky().expect("positive definite").inverse();
+    let inv = spd_inverse(&a);
+    prop_assert!(inv.is_some(), "a positive-definite {M}×{M} matrix refused");
+    let inv = inv.unwrap();
+    // κ of the scaled matrix (Frobenius norms).
+    let kappa = a.norm() * reference.norm();
+    let err = (inv - reference).norm() / reference.norm();
+    prop_assert!(
+        err <= 4.0 * f64::EPSILON * kappa,
+        "{M}×{M}: error {err:e}, κ {kappa:e}"
+    );
+    prop_assert_eq!(inv, inv.transpose());
+    Ok(())
 }
