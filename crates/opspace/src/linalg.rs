@@ -79,8 +79,10 @@ pub fn symmetric_eigen<T: Scalar, const M: usize>(
 }
 
 /// Eigenvalues (ascending) of a symmetric m×m matrix: closed forms for m = 2 and m = 3
-/// (the trigonometric solution of the characteristic cubic), Jacobi otherwise. The absolute
-/// error is of the order of ε·‖A‖, as for any backward-stable method. The input must be finite.
+/// (the trigonometric solution of the characteristic cubic, with the close pair of a near-double
+/// eigenvalue re-solved on the complement of the separated one's eigenvector), Householder + QL
+/// otherwise. The absolute error is of the order of ε·‖A‖ (≤ 9 ε‖A‖ measured for m = 3), as for
+/// any backward-stable method. The input must be finite.
 pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> SVector<T, M> {
     let mut w = SVector::<T, M>::zeros();
     if M == 2 {
@@ -127,7 +129,99 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
     w[0] = l_min;
     w[1] = q * lit(3.0) - l_min - l_max;
     w[2] = l_max;
+    // Near a double eigenvalue (|r| → 1) acos amplifies the rounding of r by 1/√(1 − r²):
+    // the close pair would carry errors up to √ε·p. Past |r| = 0.98 (factor 5; ≤ 9 ε‖A‖
+    // measured below it) keep the separated eigenvalue (its error stays O(ε p)) and take the
+    // pair from the 2×2 projection of B onto the complement of its eigenvector, whose error
+    // is second order in that vector's (Rayleigh-Ritz).
+    if r.abs() > lit(0.98) {
+        let upper = r > T::zero(); // the largest eigenvalue is the separated one
+        let t = (if upper { l_max } else { l_min }) - q;
+        let rows = [
+            [b00 - t, a10, a20],
+            [a10, b11 - t, a21],
+            [a20, a21, b22 - t],
+        ];
+        if let Some((lo, hi)) =
+            deflated_pair(&rows, [[b00, a10, a20], [a10, b11, a21], [a20, a21, b22]])
+        {
+            let (lo, hi) = (q + lo, q + hi);
+            if upper {
+                w[0] = lo;
+                w[1] = hi;
+            } else {
+                w[1] = lo;
+                w[2] = hi;
+            }
+            // Rounding cannot cross the separated eigenvalue by more than O(ε p); keep order.
+            for i in 1..3 {
+                if w[i - 1] > w[i] {
+                    w.swap_rows(i - 1, i);
+                }
+            }
+            if w[0] > w[1] {
+                w.swap_rows(0, 1);
+            }
+        }
+    }
     w
+}
+
+/// The eigenvalues (lo ≤ hi) of the symmetric 3×3 `b` on the plane orthogonal to the null
+/// vector of `rows` (the rows of b − λI for its separated eigenvalue λ): that vector is the
+/// longest cross product of two rows, the plane is spanned by u = v × e_k (k the axis least
+/// aligned with v) and w = v × u, and the 2×2 [uᵀbu, uᵀbw; wᵀbu, wᵀbw] is solved in closed
+/// form. `None` if `rows` has rank below 2 (no separated eigenvalue).
+#[inline]
+fn deflated_pair<T: Scalar>(rows: &[[T; 3]; 3], b: [[T; 3]; 3]) -> Option<(T, T)> {
+    let cross = |x: &[T; 3], y: &[T; 3]| {
+        [
+            x[1] * y[2] - x[2] * y[1],
+            x[2] * y[0] - x[0] * y[2],
+            x[0] * y[1] - x[1] * y[0],
+        ]
+    };
+    let norm2 = |x: &[T; 3]| x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    let mut v = cross(&rows[0], &rows[1]);
+    let mut n = norm2(&v);
+    for x in [cross(&rows[0], &rows[2]), cross(&rows[1], &rows[2])] {
+        let nx = norm2(&x);
+        if nx > n {
+            (v, n) = (x, nx);
+        }
+    }
+    if !(n > T::zero() && n.is_finite()) {
+        return None;
+    }
+    let inv = T::one() / n.sqrt();
+    let v = v.map(|x| x * inv);
+    let k = if v[0].abs() <= v[1].abs() && v[0].abs() <= v[2].abs() {
+        0
+    } else if v[1].abs() <= v[2].abs() {
+        1
+    } else {
+        2
+    };
+    let mut e = [T::zero(); 3];
+    e[k] = T::one();
+    let u = cross(&v, &e);
+    let inv = T::one() / norm2(&u).sqrt();
+    let u = u.map(|x| x * inv);
+    let w = cross(&v, &u);
+    let bx = |x: &[T; 3]| {
+        [
+            b[0][0] * x[0] + b[0][1] * x[1] + b[0][2] * x[2],
+            b[1][0] * x[0] + b[1][1] * x[1] + b[1][2] * x[2],
+            b[2][0] * x[0] + b[2][1] * x[1] + b[2][2] * x[2],
+        ]
+    };
+    let dot = |x: &[T; 3], y: &[T; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    let (bu, bw) = (bx(&u), bx(&w));
+    let (p, q, r) = (dot(&u, &bu), dot(&w, &bw), dot(&u, &bw));
+    let mean = (p + q) * lit(0.5);
+    let h = (p - q) * lit(0.5);
+    let d = (h * h + r * r).sqrt();
+    Some((mean - d, mean + d))
 }
 
 /// Eigenvalues (ascending) of a symmetric m×m matrix by Householder reduction to tridiagonal
