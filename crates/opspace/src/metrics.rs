@@ -331,14 +331,22 @@ fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) ->
 /// a joint with N_i = 0 contributes a zero column, so with k joints left the matrix has rank
 /// ≤ k and its M − k smallest singular values are exactly 0. They are set so, since the Gram
 /// route would return rounding noise of order √ε σ_max (a finite κ of ~1e8 instead of ∞).
+/// So is any σ with σ² ≤ 32 ε σ_max² (σ ≤ 8.4e-8 σ_max): the Gram and its eigenvalues carry an
+/// absolute error of up to ~16 ε σ_max², so such a value cannot be told from 0. That happens
+/// when the active columns are structurally dependent (e.g. the pitch joints of an arm whose
+/// yaw joint is saturated all accelerate the point in one plane): κ then reads ∞, not a
+/// rounding-dependent 1e7..1e8.
 fn saturated_singular_values<T: Scalar, const M: usize>(
     et_n: &OMatrix<T, Dyn, Const<M>>,
     bounds: &DVector<T>,
 ) -> SVector<T, M> {
     let mut sigma = singular_values(et_n);
     let active = bounds.iter().filter(|&&b| b > T::zero()).count();
-    for s in sigma.iter_mut().take(M.saturating_sub(active)) {
-        *s = T::zero();
+    let floor = sigma[M - 1] * sigma[M - 1] * lit(32.0 * f64::EPSILON);
+    for (k, s) in sigma.iter_mut().enumerate() {
+        if k < M.saturating_sub(active) || *s * *s <= floor {
+            *s = T::zero();
+        }
     }
     sigma
 }

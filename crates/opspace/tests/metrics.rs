@@ -550,6 +550,30 @@ proptest! {
     }
 }
 
+proptest! {
+    /// The 3×3 closed form keeps an absolute error of O(ε‖A‖) near a double eigenvalue (a pair
+    /// 10⁻¹⁶..1 apart, above or below the third, random rotation): the trigonometric formula
+    /// alone reaches ~3e7 ε‖A‖ there, since acos amplifies the rounding by 1/√(1 − r²).
+    #[test]
+    fn closed_form_eigenvalues_accurate_near_a_double_one(
+        v in proptest::collection::vec(-1.0f64..1.0, 9),
+        pair in -3.0f64..3.0,
+        third in -3.0f64..3.0,
+        log_gap in -16.0f64..0.0,
+    ) {
+        let q = DMatrix::<f64>::from_fn(3, 3, |i, j| v[i * 3 + j]).qr().q();
+        let q = SMatrix::<f64, 3, 3>::from_fn(|i, j| q[(i, j)]);
+        let mut d = [pair, pair + 10f64.powf(log_gap) * pair.abs().max(1.0), third];
+        let a = q * SMatrix::<f64, 3, 3>::from_diagonal(&SVector::from(d)) * q.transpose();
+        d.sort_by(f64::total_cmp);
+        let w = symmetric_eigenvalues(&a);
+        let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for k in 0..3 {
+            prop_assert!((w[k] - d[k]).abs() <= 16.0 * f64::EPSILON * scale, "{w} vs {d:?}");
+        }
+    }
+}
+
 /// β (and so Nv) of the 6-joint PUMA, whose sign enumeration goes through the polarization of
 /// the quadratic velocity term, against a direct enumeration of all 32 sign vectors with
 /// b̄ = Jᵀ J̄ᵀ b − Jᵀ Λ h from RNEA and J̇q̇.
@@ -751,6 +775,46 @@ fn saturated_joints_make_ev_exactly_rank_deficient() {
     assert!((m.sigma_ev[2] - hi).abs() <= 1e-12 * hi);
     assert!((m.sigma_ev[1] - lo).abs() <= 1e-9 * hi);
     assert!((m.norm_ev - hi).abs() <= 1e-12 * hi);
+}
+
+/// With its yaw joint saturated at speed (Nv₁ = 0) the ARTISAN-like arm's other three columns of
+/// W E Nv are pitch joints, whose torques accelerate the point only in the arm's vertical plane
+/// (A couples no pitch joint to the yaw joint): Ev has rank 2 although three joints are active.
+/// σ_min(Ev) is then 0 and κ(Ev) ∞, not the rounding noise (~6e-8 σ_max, κ ≈ 1e8, or ∞,
+/// depending on the last bits) of the Gram route; and no finite κ(E0) or κ(Ev) is beyond what
+/// the Gram route resolves.
+#[test]
+fn structurally_rank_deficient_ev_reads_infinite() {
+    let model = artisan();
+    let mut yaw_saturated = 0;
+    let mut seed = 3u64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let resolvable = 1.0 / (32.0 * f64::EPSILON).sqrt();
+    for _ in 0..2000 {
+        let u: Vec<f64> = (0..4).map(|_| rnd()).collect();
+        let q = mid_config(&model, &u);
+        let m = eval::<3>(&model, &q, &[0.0; 4], &Settings::default());
+        if m.flags.is_singular() {
+            continue;
+        }
+        if m.nv[0] == 0.0 && m.nv.iter().filter(|&&x| x > 0.0).count() == 3 {
+            yaw_saturated += 1;
+            assert_eq!(m.sigma_ev[0], 0.0, "q = {q:?}: σ(Ev) = {}", m.sigma_ev);
+            assert!(m.kappa_ev.is_infinite());
+        }
+        for k in [m.kappa_e0, m.kappa_ev] {
+            assert!(k.is_infinite() || k <= resolvable, "κ = {k:e} at q = {q:?}");
+        }
+    }
+    assert!(
+        yaw_saturated >= 20,
+        "only {yaw_saturated} configurations with the yaw joint saturated"
+    );
 }
 
 /// `spd_inverse` of Q D Qᵀ (Q from the QR of `v`, D from 1 down to 10^-log_kappa) with rows
