@@ -13,7 +13,7 @@ mod metrics;
 mod settings;
 
 pub use linalg::{
-    certainly_well_conditioned, det, null_vector, spd_inverse, symmetric_eigen,
+    certainly_well_conditioned, det, null_vector, spd_inverse, spd_inverse_into, symmetric_eigen,
     symmetric_eigenvalues,
 };
 pub use metrics::{evaluate, Flags, Metrics};

@@ -464,31 +464,32 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
 /// division; Sylvester's leading minors as the test; the determinant as in [`adjugate3`]),
 /// other m by LDLᵀ (no square roots). The error is O(ε κ) in both, like a Cholesky inverse's.
 pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
-    let inv = if M == 3 {
+    let mut inv = SMatrix::<T, M, M>::zeros();
+    spd_inverse_into(a, &mut inv).then_some(inv)
+}
+
+/// [`spd_inverse`] into `inv`, `false` (with `inv` unspecified) when A is not positive definite
+/// or the inverse is not finite.
+pub fn spd_inverse_into<T: Scalar, const M: usize>(
+    a: &SMatrix<T, M, M>,
+    inv: &mut SMatrix<T, M, M>,
+) -> bool {
+    if M == 3 {
         let (c, a00_det) = adjugate3(a);
         if !(a[(0, 0)] > T::zero() && c[2][2] > T::zero() && a00_det > T::zero()) {
-            return None;
+            return false;
         }
         let r = a[(0, 0)] / a00_det;
-        SMatrix::<T, M, M>::from_fn(|i, j| c[i][j] * r)
-    } else {
-        // A⁻¹ = Xᵀ D⁻¹ X with X = L⁻¹.
-        let (x, dinv) = ldl_inverse_factor(a)?;
-        let mut inv = SMatrix::<T, M, M>::zeros();
         for j in 0..M {
-            for i in j..M {
-                let mut s = T::zero();
-                for k in i..M {
-                    s += x[(k, i)] * x[(k, j)] * dinv[k];
-                }
-                inv[(i, j)] = s;
-                inv[(j, i)] = s;
+            for i in 0..M {
+                inv[(i, j)] = c[i][j] * r;
             }
         }
-        inv
-    };
+    } else if !spd_inverse_ldl(a, inv) {
+        return false;
+    }
     // For a positive-definite result |A⁻¹_ij| ≤ √(A⁻¹_ii A⁻¹_jj): finite diagonals suffice.
-    (0..M).all(|k| inv[(k, k)].is_finite()).then_some(inv)
+    (0..M).all(|k| inv[(k, k)].is_finite())
 }
 
 /// The adjugate (cofactor matrix) of the symmetric 3×3 matrix in the top-left corner of `a`
@@ -508,6 +509,101 @@ fn adjugate3<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> ([[T; 3]; 3], T
     let c22 = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
     let a00_det = c11 * c22 - c12 * c12;
     ([[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]], a00_det)
+}
+
+/// A⁻¹ = Xᵀ D⁻¹ X (X = L⁻¹) for A = L D Lᵀ, on plain arrays with loops of constant trip count
+/// (the triangular bounds are tests on the indices, so the compiler unrolls every loop and
+/// folds the tests away), into `inv`. `false` when a pivot is not > 0 and finite.
+#[inline(always)]
+fn spd_inverse_ldl<T: Scalar, const M: usize>(
+    a: &SMatrix<T, M, M>,
+    inv: &mut SMatrix<T, M, M>,
+) -> bool {
+    // l[i][k] = L_ik and w[i][k] = L_ik d_k for k < i (row-major, lower triangle).
+    let mut l = [[T::zero(); M]; M];
+    let mut w = [[T::zero(); M]; M];
+    let mut dinv = [T::zero(); M];
+    if ldl_columns(a, &mut l, &mut w, &mut dinv).is_none() {
+        return false;
+    }
+    // x[i][j] = X_ij for j < i; X_ii = 1.
+    let mut x = [[T::zero(); M]; M];
+    for j in 0..M {
+        for i in 0..M {
+            if i > j {
+                let mut s = -l[i][j];
+                for k in 0..M {
+                    if k > j && k < i {
+                        s -= l[i][k] * x[k][j];
+                    }
+                }
+                x[i][j] = s;
+            }
+        }
+    }
+    // y[k][j] = X_kj / d_k, then A⁻¹_ij = Σ_{k ≥ max(i,j)} X_ki y_kj.
+    let mut y = [[T::zero(); M]; M];
+    for k in 0..M {
+        for j in 0..M {
+            if j < k {
+                y[k][j] = x[k][j] * dinv[k];
+            } else if j == k {
+                y[k][j] = dinv[k];
+            }
+        }
+    }
+    for j in 0..M {
+        for i in 0..M {
+            if i >= j {
+                let mut s = y[i][j];
+                for k in 0..M {
+                    if k > i {
+                        s += x[k][i] * y[k][j];
+                    }
+                }
+                inv[(i, j)] = s;
+                inv[(j, i)] = s;
+            }
+        }
+    }
+    true
+}
+
+/// The columns of A = L D Lᵀ one pivot after the other: `l` (L below the diagonal), `w`
+/// (L_ik d_k) and 1/D; `None` when a pivot is not > 0 and finite.
+#[inline(always)]
+fn ldl_columns<T: Scalar, const M: usize>(
+    a: &SMatrix<T, M, M>,
+    l: &mut [[T; M]; M],
+    w: &mut [[T; M]; M],
+    dinv: &mut [T; M],
+) -> Option<()> {
+    for j in 0..M {
+        let mut d = a[(j, j)];
+        for k in 0..M {
+            if k < j {
+                d -= l[j][k] * w[j][k];
+            }
+        }
+        if !(d > T::zero() && d.is_finite()) {
+            return None;
+        }
+        let r = T::one() / d;
+        dinv[j] = r;
+        for i in 0..M {
+            if i > j {
+                let mut s = a[(i, j)];
+                for k in 0..M {
+                    if k < j {
+                        s -= l[i][k] * w[j][k];
+                    }
+                }
+                w[i][j] = s;
+                l[i][j] = s * r;
+            }
+        }
+    }
+    Some(())
 }
 
 /// X = L⁻¹ (unit lower triangular) and 1/D for the factorization A = L D Lᵀ of a symmetric

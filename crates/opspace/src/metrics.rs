@@ -1,7 +1,7 @@
 //! The per-configuration operational-space metrics (SPEC §2-§4) into a reusable buffer.
 
 use crate::linalg::{
-    certainly_well_conditioned, det, null_vector, spd_inverse, symmetric_eigen,
+    certainly_well_conditioned, det, null_vector, spd_inverse_into, symmetric_eigen,
     symmetric_eigenvalues,
 };
 use crate::settings::{CostWeights, GravityBound, Norm, Request, Settings};
@@ -58,7 +58,7 @@ pub struct Metrics<T: Scalar, const M: usize> {
     pub conditioning: T,
     /// Kinematic condition number κ(WJ) (+∞ when σ_min = 0).
     pub kappa_j: T,
-    /// Jᵀ (n×m) of the task rows.
+    /// Jᵀ (n×m) of the task rows (with `jbar`).
     pub jt: OMatrix<T, Dyn, Const<M>>,
     /// Λ⁻¹ = J A⁻¹ Jᵀ (eq. 9), m×m.
     pub lambda_inv: SMatrix<T, M, M>,
@@ -407,13 +407,20 @@ fn kappa_wj_squared_bound<T: Scalar, const M: usize>(
     kappa_a: T,
     length: T,
 ) -> T {
-    let (mut tr_w, mut tr_w_inv) = (T::zero(), T::zero());
+    // Linear rows weigh 1, angular rows L: tr(WΛ⁻¹W) = lin(Λ⁻¹) + L² ang(Λ⁻¹) and
+    // tr(W⁻¹ΛW⁻¹) = lin(Λ) + ang(Λ)/L², with one division.
+    let (mut lin_inv, mut ang_inv, mut lin, mut ang) = (T::zero(), T::zero(), T::zero(), T::zero());
     for a in 0..M {
-        let w = w_row(out.rows[a], length);
-        tr_w += out.lambda_inv[(a, a)] * w * w;
-        tr_w_inv += out.lambda[(a, a)] / (w * w);
+        if out.rows[a] < 3 {
+            lin_inv += out.lambda_inv[(a, a)];
+            lin += out.lambda[(a, a)];
+        } else {
+            ang_inv += out.lambda_inv[(a, a)];
+            ang += out.lambda[(a, a)];
+        }
     }
-    tr_w * tr_w_inv * kappa_a
+    let l2 = length * length;
+    (lin_inv + l2 * ang_inv) * (lin + ang / l2) * kappa_a
 }
 
 /// Whether the bound of [`kappa_wj_squared_bound`] certifies σ_min(WJ)/σ_max(WJ) ≥ `ratio`,
@@ -503,11 +510,7 @@ pub fn evaluate<T: Scalar, const M: usize>(
     jacobian(model, data, &point);
     for i in 0..n {
         let col = data.jacobian.column(i);
-        let row = SVector::<T, M>::from_fn(|a, _| col[out.rows[a]]);
-        out.jrows[i] = row;
-        for a in 0..M {
-            out.jt[(i, a)] = row[a];
-        }
+        out.jrows[i] = SVector::<T, M>::from_fn(|a, _| col[out.rows[a]]);
     }
     // Conditioning of WJ: exact singular values when asked for or when a cheap bound cannot
     // certify σ_min/σ_max ≥ the threshold. For m ≤ 3 (and whenever Λ is not computed) the
@@ -573,14 +576,13 @@ pub fn evaluate<T: Scalar, const M: usize>(
 
     if req.lambda {
         // Λ = (Λ⁻¹)⁻¹; Λ⁻¹ is positive definite when J has full rank and A is.
-        let Some(lambda) = spd_inverse(&out.lambda_inv) else {
+        if !spd_inverse_into(&out.lambda_inv, &mut out.lambda) {
             if deferred {
                 exact_conditioning(out, &wjjw_of(out, length), ratio, n);
             }
             out.flags.kinematic_singularity = true;
             return;
-        };
-        out.lambda = lambda;
+        }
         if deferred {
             // Falls back to the bound on G (tighter, and dearer), then to the exact test.
             let kappa_a = kappa_mass_matrix_bound(model, data);
@@ -619,6 +621,11 @@ pub fn evaluate<T: Scalar, const M: usize>(
         out.g.copy_from(&data.gravity);
     }
     if req.jbar {
+        for i in 0..n {
+            for a in 0..M {
+                out.jt[(i, a)] = out.jrows[i][a];
+            }
+        }
         // J̄ = Eᵀ Λ; p = J̄ᵀ g; ḡ = Jᵀ p; Nᵀ = I − Jᵀ J̄ᵀ.
         out.et.mul_to(&out.lambda, &mut out.jbar);
         out.p = tr_mul_vec(&out.jbar, &out.g);
