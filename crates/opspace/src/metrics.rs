@@ -508,9 +508,15 @@ pub fn evaluate<T: Scalar, const M: usize>(
 
     forward_kinematics(model, data, q);
     jacobian(model, data, &point);
+    let all_rows = (0..M).all(|a| out.rows[a] == a);
     for i in 0..n {
         let col = data.jacobian.column(i);
-        out.jrows[i] = SVector::<T, M>::from_fn(|a, _| col[out.rows[a]]);
+        out.jrows[i] = if all_rows {
+            // The whole column (m = 6, rows in order): a straight copy.
+            SVector::<T, M>::from_fn(|a, _| col[a])
+        } else {
+            SVector::<T, M>::from_fn(|a, _| col[out.rows[a]])
+        };
     }
     // Conditioning of WJ: exact singular values when asked for or when a cheap bound cannot
     // certify σ_min/σ_max ≥ the threshold. For m ≤ 3 (and whenever Λ is not computed) the
