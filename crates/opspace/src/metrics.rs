@@ -507,6 +507,13 @@ pub fn evaluate<T: Scalar, const M: usize>(
     );
 
     forward_kinematics(model, data, q);
+    // CRBA right after the forward kinematics (and before the Jacobian) when the mass matrix
+    // will be needed: measured 3-4 % faster for Λ alone than the Jacobian first, with the same
+    // work (it wastes a CRBA only at a flagged kinematic singularity).
+    let needs_x = req.lambda || req.polytope || req.accel;
+    if needs_x {
+        crba(model, data);
+    }
     jacobian(model, data, &point);
     let all_rows = (0..M).all(|a| out.rows[a] == a);
     for i in 0..n {
@@ -534,13 +541,11 @@ pub fn evaluate<T: Scalar, const M: usize>(
             return;
         }
     }
-    let needs_x = req.lambda || req.polytope || req.accel;
     if !needs_x {
         return;
     }
 
     // A = L Lᵀ; Y = L⁻¹ Jᵀ; Λ⁻¹ = Yᵀ Y; Eᵀ = A⁻¹ Jᵀ = L⁻ᵀ Y.
-    crba(model, data);
     if cholesky(data).is_err() {
         if deferred {
             exact_conditioning(out, &wjjw_of(out, length), ratio, n);
