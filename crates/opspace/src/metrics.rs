@@ -340,8 +340,32 @@ fn saturated_singular_values<T: Scalar, const M: usize>(
     et_n: &OMatrix<T, Dyn, Const<M>>,
     bounds: &DVector<T>,
 ) -> SVector<T, M> {
-    let mut sigma = singular_values(et_n);
     let active = bounds.iter().filter(|&&b| b > T::zero()).count();
+    let mut sigma = if active <= 2 && active < M {
+        // The M − active zeros are known; the rest come from the active columns alone (no
+        // rank-deficient M×M Gram, whose near-double small eigenvalues cost a deflation).
+        let mut cols = (0..et_n.nrows())
+            .filter(|&i| bounds[i] > T::zero())
+            .map(|i| SVector::<T, M>::from_fn(|a, _| et_n[(i, a)]));
+        let mut sigma = SVector::<T, M>::zeros();
+        match (cols.next(), cols.next()) {
+            (Some(c0), Some(c1)) => {
+                let two = symmetric_eigenvalues(&nalgebra::Matrix2::new(
+                    c0.dot(&c0),
+                    c0.dot(&c1),
+                    c0.dot(&c1),
+                    c1.dot(&c1),
+                ));
+                sigma[M - 2] = two[0].max(T::zero()).sqrt();
+                sigma[M - 1] = two[1].max(T::zero()).sqrt();
+            }
+            (Some(c0), None) => sigma[M - 1] = c0.norm(),
+            _ => {}
+        }
+        sigma
+    } else {
+        singular_values(et_n)
+    };
     let floor = sigma[M - 1] * sigma[M - 1] * lit(32.0 * f64::EPSILON);
     for (k, s) in sigma.iter_mut().enumerate() {
         if k < M.saturating_sub(active) || *s * *s <= floor {

@@ -773,7 +773,11 @@ fn saturated_joints_make_ev_exactly_rank_deficient() {
     let sv = cols.singular_values();
     let (hi, lo) = (sv.max(), sv.min());
     assert!((m.sigma_ev[2] - hi).abs() <= 1e-12 * hi);
-    assert!((m.sigma_ev[1] - lo).abs() <= 1e-9 * hi);
+    assert!(
+        (m.sigma_ev[1] - lo).abs() <= 1e-13 * hi,
+        "{} vs {lo}",
+        m.sigma_ev[1]
+    );
     assert!((m.norm_ev - hi).abs() <= 1e-12 * hi);
 }
 
