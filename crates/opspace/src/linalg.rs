@@ -445,15 +445,13 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
             && (ratio2 + ratio2) * tr * g00 * (c[0][0] + c[1][1] + c[2][2]) <= g00_det;
     }
     // tr G⁻¹ = Σ_k (1/d_k) Σ_j X_kj² for G⁻¹ = Xᵀ D⁻¹ X.
-    let Some((x, dinv)) = ldl_inverse_factor(g) else {
+    let (mut x, mut dinv) = ([[T::zero(); M]; M], [T::zero(); M]);
+    if !ldl_inverse_factor(g, &mut x, &mut dinv) {
         return false;
-    };
+    }
     let mut tr_inv = T::zero();
     for k in 0..M {
-        let mut row = T::zero();
-        for j in 0..=k {
-            row += x[(k, j)] * x[(k, j)];
-        }
+        let row = x[k][..k].iter().fold(T::one(), |r, &v| r + v * v);
         tr_inv += row * dinv[k];
     }
     tr_inv.is_finite() && (ratio2 + ratio2) * tr * tr_inv <= T::one()
@@ -519,27 +517,9 @@ fn spd_inverse_ldl<T: Scalar, const M: usize>(
     a: &SMatrix<T, M, M>,
     inv: &mut SMatrix<T, M, M>,
 ) -> bool {
-    // l[i][k] = L_ik and w[i][k] = L_ik d_k for k < i (row-major, lower triangle).
-    let mut l = [[T::zero(); M]; M];
-    let mut w = [[T::zero(); M]; M];
-    let mut dinv = [T::zero(); M];
-    if ldl_columns(a, &mut l, &mut w, &mut dinv).is_none() {
+    let (mut x, mut dinv) = ([[T::zero(); M]; M], [T::zero(); M]);
+    if !ldl_inverse_factor(a, &mut x, &mut dinv) {
         return false;
-    }
-    // x[i][j] = X_ij for j < i; X_ii = 1.
-    let mut x = [[T::zero(); M]; M];
-    for j in 0..M {
-        for i in 0..M {
-            if i > j {
-                let mut s = -l[i][j];
-                for k in 0..M {
-                    if k > j && k < i {
-                        s -= l[i][k] * x[k][j];
-                    }
-                }
-                x[i][j] = s;
-            }
-        }
     }
     // y[k][j] = X_kj / d_k, then A⁻¹_ij = Σ_{k ≥ max(i,j)} X_ki y_kj.
     let mut y = [[T::zero(); M]; M];
@@ -606,45 +586,34 @@ fn ldl_columns<T: Scalar, const M: usize>(
     Some(())
 }
 
-/// X = L⁻¹ (unit lower triangular) and 1/D for the factorization A = L D Lᵀ of a symmetric
-/// positive-definite matrix, so that A⁻¹ = Xᵀ D⁻¹ X; `None` when a pivot is not > 0
-/// (Sylvester: A is then not positive definite). No square roots; one division per pivot.
+/// X = L⁻¹ (unit lower triangular, `x[i][j]` for j < i) and 1/D for the factorization
+/// A = L D Lᵀ of a symmetric positive-definite matrix, so that A⁻¹ = Xᵀ D⁻¹ X; `false` when a
+/// pivot is not > 0 and finite (Sylvester: A is then not positive definite). Loops of constant
+/// trip count, as in [`spd_inverse_ldl`].
 #[inline(always)]
 fn ldl_inverse_factor<T: Scalar, const M: usize>(
     a: &SMatrix<T, M, M>,
-) -> Option<(SMatrix<T, M, M>, SVector<T, M>)> {
-    // Column j of `w` holds L_ij d_j (i > j), so L_ij = w_ij / d_j.
-    let mut l = SMatrix::<T, M, M>::identity();
-    let mut w = SMatrix::<T, M, M>::zeros();
-    let mut dinv = SVector::<T, M>::zeros();
+    x: &mut [[T; M]; M],
+    dinv: &mut [T; M],
+) -> bool {
+    // l[i][k] = L_ik and w[i][k] = L_ik d_k for k < i (row-major, lower triangle).
+    let mut l = [[T::zero(); M]; M];
+    let mut w = [[T::zero(); M]; M];
+    if ldl_columns(a, &mut l, &mut w, dinv).is_none() {
+        return false;
+    }
     for j in 0..M {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * w[(j, k)];
-        }
-        if !(d > T::zero() && d.is_finite()) {
-            return None;
-        }
-        let r = T::one() / d;
-        dinv[j] = r;
-        for i in j + 1..M {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * w[(j, k)];
+        for i in 0..M {
+            if i > j {
+                let mut s = -l[i][j];
+                for k in 0..M {
+                    if k > j && k < i {
+                        s -= l[i][k] * x[k][j];
+                    }
+                }
+                x[i][j] = s;
             }
-            w[(i, j)] = s;
-            l[(i, j)] = s * r;
         }
     }
-    let mut x = SMatrix::<T, M, M>::identity();
-    for j in 0..M {
-        for i in j + 1..M {
-            let mut s = -l[(i, j)];
-            for k in j + 1..i {
-                s -= l[(i, k)] * x[(k, j)];
-            }
-            x[(i, j)] = s;
-        }
-    }
-    Some((x, dinv))
+    true
 }
