@@ -217,6 +217,15 @@ pub fn flag_reason<const M: usize>(m: &Metrics<f64, M>, settings: &Settings) -> 
     if f.torque_saturated_at_speed {
         reasons.push("a joint has no torque left at maximum speed (some Nv_i = 0)".into());
     }
+    if f.e0_rank_deficient {
+        reasons.push(
+            "E0 has fewer independent columns than joints with torque left (kappa_E0 is infinite)"
+                .into(),
+        );
+    }
+    if f.ev_rank_deficient {
+        reasons.push("Ev has fewer independent columns than joints with torque left at speed (kappa_Ev is infinite)".into());
+    }
     (!reasons.is_empty()).then(|| reasons.join("; "))
 }
 

@@ -89,7 +89,10 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
         let (p, q, r) = (a[(0, 0)], a[(1, 1)], a[(1, 0)]);
         let mean = (p + q) * lit(0.5);
         let h = (p - q) * lit(0.5);
-        let d = (h * h + r * r).sqrt();
+        // √(h² + r²), with a zero dual part at an exact double eigenvalue (where the derivative
+        // of the square root is 0·∞ for dual numbers).
+        let d2 = h * h + r * r;
+        let d = if d2 > T::zero() { d2.sqrt() } else { T::zero() };
         w[0] = mean - d;
         w[1] = mean + d;
         return w;
@@ -220,7 +223,10 @@ fn deflated_pair<T: Scalar>(rows: &[[T; 3]; 3], b: [[T; 3]; 3]) -> Option<(T, T)
     let (p, q, r) = (dot(&u, &bu), dot(&w, &bw), dot(&u, &bw));
     let mean = (p + q) * lit(0.5);
     let h = (p - q) * lit(0.5);
-    let d = (h * h + r * r).sqrt();
+    // √(h² + r²), with a zero dual part at an exact double eigenvalue (where the derivative
+    // of the square root is 0·∞ for dual numbers).
+    let d2 = h * h + r * r;
+    let d = if d2 > T::zero() { d2.sqrt() } else { T::zero() };
     Some((mean - d, mean + d))
 }
 

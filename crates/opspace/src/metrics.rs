@@ -28,6 +28,11 @@ pub struct Flags {
     pub torque_saturated: bool,
     /// Some Nv_i = 0.
     pub torque_saturated_at_speed: bool,
+    /// E0 has fewer independent columns than joints with N0_i > 0 (they are dependent, or
+    /// nearly: σ² ≤ 32 ε σ_max², below what the Gram route resolves): κ(E0) = ∞.
+    pub e0_rank_deficient: bool,
+    /// The same for Ev and Nv: κ(Ev) = ∞.
+    pub ev_rank_deficient: bool,
 }
 
 impl Flags {
@@ -339,7 +344,7 @@ fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) ->
 fn saturated_singular_values<T: Scalar, const M: usize>(
     et_n: &OMatrix<T, Dyn, Const<M>>,
     bounds: &DVector<T>,
-) -> SVector<T, M> {
+) -> (SVector<T, M>, bool) {
     let active = bounds.iter().filter(|&&b| b > T::zero()).count();
     let mut sigma = if active <= 2 && active < M {
         // The M − active zeros are known; the rest come from the active columns alone (no
@@ -367,12 +372,16 @@ fn saturated_singular_values<T: Scalar, const M: usize>(
         singular_values(et_n)
     };
     let floor = sigma[M - 1] * sigma[M - 1] * lit(32.0 * f64::EPSILON);
+    let mut floored = false;
     for (k, s) in sigma.iter_mut().enumerate() {
-        if k < M.saturating_sub(active) || *s * *s <= floor {
+        if k < M.saturating_sub(active) {
             *s = T::zero();
+        } else if *s * *s <= floor {
+            *s = T::zero();
+            floored = true;
         }
     }
-    sigma
+    (sigma, floored)
 }
 
 /// G = W J Jᵀ W of the task rows (m×m).
@@ -635,6 +644,15 @@ pub fn evaluate<T: Scalar, const M: usize>(
         if req.spectrum {
             // The eigenvalues of Λ are 1/μ for the eigenvalues μ > 0 of Λ⁻¹.
             let mu = symmetric_eigenvalues(&out.lambda_inv);
+            let resolved = mu[0] > mu[M - 1] * lit(32.0 * f64::EPSILON);
+            if !resolved {
+                // Λ⁻¹ is numerically singular (only reachable with a singularity threshold
+                // below what `Settings::validate` accepts): flag, as for σ(WJ) below it.
+                exact_conditioning(out, &wjjw_of(out, length), ratio, n);
+                out.flags.kinematic_singularity = true;
+                out.computed.lambda = false;
+                return;
+            }
             for k in 0..M {
                 out.lambda_eigenvalues[M - 1 - k] = T::one() / mu[k];
             }
@@ -694,7 +712,9 @@ pub fn evaluate<T: Scalar, const M: usize>(
                 out.e0t[(i, a)] = out.et[(i, a)] * w_row(out.rows[a], length) * out.n0[i];
             }
         }
-        out.sigma_e0 = saturated_singular_values(&out.e0t, &out.n0);
+        let (sigma, floored) = saturated_singular_values(&out.e0t, &out.n0);
+        out.sigma_e0 = sigma;
+        out.flags.e0_rank_deficient = floored;
         let (ne, ke) = norm_and_kappa(&out.sigma_e0, settings.norm);
         out.norm_e0 = ne;
         out.kappa_e0 = ke;
@@ -732,20 +752,22 @@ pub fn evaluate<T: Scalar, const M: usize>(
     if req.cost {
         let inf: T = lit(f64::INFINITY);
         let recip = |x: T| if x > T::zero() { T::one() / x } else { inf };
+        // α κ with α = 0 is 0 even where κ = ∞ (0·∞ would be NaN).
+        let times = |a: T, k: T| if a == T::zero() { T::zero() } else { a * k };
         let [a1, a2, a3] = weights.alpha.map(lit::<T>);
         let [w1, w2, w3] = weights.w.map(lit::<T>);
         let c1 = if req.spectrum && weights.w[0] != 0.0 {
-            out.norm_lambda + a1 * out.kappa_lambda
+            out.norm_lambda + times(a1, out.kappa_lambda)
         } else {
             T::zero()
         };
         let c2 = if weights.w[1] != 0.0 {
-            recip(out.norm_e0) + a2 * out.kappa_e0
+            recip(out.norm_e0) + times(a2, out.kappa_e0)
         } else {
             T::zero()
         };
         let c3 = if weights.w[2] != 0.0 {
-            recip(out.norm_ev) + a3 * out.kappa_ev
+            recip(out.norm_ev) + times(a3, out.kappa_ev)
         } else {
             T::zero()
         };
@@ -863,7 +885,9 @@ fn velocity_bounds<T: Scalar, const M: usize>(
             out.evt[(i, c)] = out.et[(i, c)] * w_row(out.rows[c], length) * out.nv[i];
         }
     }
-    out.sigma_ev = saturated_singular_values(&out.evt, &out.nv);
+    let (sigma, floored) = saturated_singular_values(&out.evt, &out.nv);
+    out.sigma_ev = sigma;
+    out.flags.ev_rank_deficient = floored;
     let (ne, ke) = norm_and_kappa(&out.sigma_ev, settings.norm);
     out.norm_ev = ne;
     out.kappa_ev = ke;
@@ -913,6 +937,9 @@ fn polytope<T: Scalar, const M: usize>(
             let d0 = dir(idx[0]);
             u[0] = d0[1];
             u[1] = -d0[0];
+        } else if M == 1 {
+            // A 1-D task: the zonotope is an interval, its "facet normal" the unit.
+            u[0] = T::one();
         }
         if M > 3 {
             let mut sel = [SVector::<T, M>::zeros(); 6];
@@ -1033,7 +1060,11 @@ mod tests {
                 &CostWeights::default(),
                 &q,
                 &[0.0; 6],
-                Request::all(),
+                // Λ and σ(WJ) only: the spectrum would flag Λ⁻¹ numerically singular.
+                Request {
+                    conditioning: true,
+                    ..Request::lambda()
+                },
             );
             assert!(m.computed.lambda && m.computed.conditioning);
             let exact = (m.kappa_j * m.kappa_j).min(1e300);

@@ -84,9 +84,12 @@ impl Settings {
                 self.length
             )));
         }
-        if !(self.singular_ratio.is_finite() && (0.0..1.0).contains(&self.singular_ratio)) {
+        // σ(WJ) come from the Gram W J Jᵀ W, whose eigenvalues carry ≈ ε σ_max² of absolute
+        // error: a ratio below ~1e-7 cannot be resolved, and configurations below it would go
+        // on to a numerically singular Λ (negative eigenvalues, unflagged).
+        if !(self.singular_ratio.is_finite() && (1e-7..1.0).contains(&self.singular_ratio)) {
             return Err(InvalidSetting(format!(
-                "singular ratio {} must be in [0, 1)",
+                "singular ratio {} must be in [1e-7, 1) (below 1e-7 σ_min(WJ) is not resolved)",
                 self.singular_ratio
             )));
         }

@@ -809,7 +809,7 @@ fn structurally_rank_deficient_ev_reads_infinite() {
         if m.nv[0] == 0.0 && m.nv.iter().filter(|&&x| x > 0.0).count() == 3 {
             yaw_saturated += 1;
             assert_eq!(m.sigma_ev[0], 0.0, "q = {q:?}: σ(Ev) = {}", m.sigma_ev);
-            assert!(m.kappa_ev.is_infinite());
+            assert!(m.kappa_ev.is_infinite() && m.flags.ev_rank_deficient);
         }
         for k in [m.kappa_e0, m.kappa_ev] {
             assert!(k.is_infinite() || k <= resolvable, "κ = {k:e} at q = {q:?}");
@@ -819,6 +819,148 @@ fn structurally_rank_deficient_ev_reads_infinite() {
         yaw_saturated >= 20,
         "only {yaw_saturated} configurations with the yaw joint saturated"
     );
+}
+
+/// The PUMA 560's elbow stretched straight (wrist locked): σ_min(J) = 0 at q₃ = Q3_STRETCHED.
+const Q3_STRETCHED: f64 = -1.523_959_421_313_520_6;
+
+/// A singularity threshold below what the Gram route resolves is refused by `validate`; used
+/// anyway (straight into `evaluate`), a numerically singular Λ⁻¹ near the stretched elbow is
+/// flagged instead of giving Λ negative eigenvalues (‖Λ‖ = −1.4e17 and a negative cost before).
+#[test]
+fn numerically_singular_lambda_is_flagged() {
+    for r in [0.0, 1e-8] {
+        assert!(Settings::default()
+            .with_singular_ratio(r)
+            .validate()
+            .is_err());
+    }
+    for r in [1e-7, 1e-4] {
+        assert!(Settings::default()
+            .with_singular_ratio(r)
+            .validate()
+            .is_ok());
+    }
+    let model = puma3();
+    let s = Settings::default().with_singular_ratio(0.0);
+    let w = CostWeights {
+        alpha: [1.0; 3],
+        w: [1.0, 0.0, 0.0],
+    };
+    for dq in [1e-6, -1e-7, 1e-8, 1e-9, 1e-10, 1e-12] {
+        let q = [0.3, 0.4, Q3_STRETCHED + dq];
+        let (mut data, mut m) = (Data::new(&model), Metrics::<f64, 3>::new(&model));
+        evaluate(
+            &model,
+            &mut data,
+            &mut m,
+            &s,
+            &w,
+            &q,
+            &[0.0; 3],
+            Request::cost(&w),
+        );
+        let sane = m.norm_lambda > 0.0 && m.norm_lambda.is_finite() && m.kappa_lambda >= 1.0;
+        assert!(
+            m.flags.kinematic_singularity || sane,
+            "dq {dq:e}: ‖Λ‖ {:e}",
+            m.norm_lambda
+        );
+        assert!(m.flags.kinematic_singularity || m.cost > 0.0);
+    }
+}
+
+/// Near the stretched elbow at the lowest accepted threshold E0's smallest singular value is
+/// below resolution while every N0_i > 0: κ(E0) = ∞ is flagged, and with α₂ = 0 the cost term
+/// C2 = 1/‖E0‖ stays finite (it was 0·∞ = NaN).
+#[test]
+fn unresolved_e0_is_flagged_and_a_zero_alpha_ignores_it() {
+    let model = puma3();
+    let s = Settings::default().with_singular_ratio(1e-7);
+    let q = [0.3, 0.4, Q3_STRETCHED + 1e-5];
+    for alpha2 in [1.0, 0.0] {
+        let w = CostWeights {
+            alpha: [1.0, alpha2, 1.0],
+            w: [0.0, 1.0, 0.0],
+        };
+        let (mut data, mut m) = (Data::new(&model), Metrics::<f64, 3>::new(&model));
+        evaluate(
+            &model,
+            &mut data,
+            &mut m,
+            &s,
+            &w,
+            &q,
+            &[0.0; 3],
+            Request::cost(&w),
+        );
+        assert!(
+            !m.flags.is_singular() && !m.flags.torque_saturated,
+            "{:?}",
+            m.flags
+        );
+        assert!(
+            m.kappa_e0.is_infinite() && m.flags.e0_rank_deficient,
+            "κ(E0) {}",
+            m.kappa_e0
+        );
+        if alpha2 == 0.0 {
+            assert!((m.cost_terms[1] - 1.0 / m.norm_e0).abs() <= 1e-15 * m.cost_terms[1]);
+        }
+    }
+}
+
+/// A one-row task (M = 1): the zonotope is the interval c ± Σ τᵢ|E₁ᵢ|, so
+/// a_min = Σ τᵢ|E₁ᵢ| − |E g| (no facet normals to enumerate; a_min was 0 with cannot_hold).
+#[test]
+fn one_row_task_a_min_is_the_interval_radius() {
+    let model = load("planar2r/planar2r_horizontal.urdf", "tip", &[]);
+    let mut data = Data::new(&model);
+    let mut m = Metrics::<f64, 1>::with_rows(&model, [0]);
+    let (s, w) = (Settings::default(), CostWeights::default());
+    evaluate(
+        &model,
+        &mut data,
+        &mut m,
+        &s,
+        &w,
+        &[0.3, 1.2],
+        &[0.0; 2],
+        Request::all(),
+    );
+    let c: f64 = (0..2).map(|i| m.et[(i, 0)] * m.g[i]).sum();
+    let reach: f64 = (0..2)
+        .map(|i| model.joints()[i].actuator.peak_torque * m.et[(i, 0)].abs())
+        .sum();
+    assert!(
+        (m.a_min - (reach - c.abs())).abs() <= 1e-12 * reach,
+        "a_min {}",
+        m.a_min
+    );
+    assert!(m.a_min > 0.0 && !m.flags.cannot_hold);
+}
+
+/// Dual-number eigenvalues at an exact double eigenvalue have finite dual parts (√(h² + r²) at
+/// 0 gave 0·∞ = NaN): for a 2×2 and for the 3×3 closed form, whose pair then carries the mean of
+/// the two directional derivatives (0.3 and −0.2 here), and the trace is kept.
+#[test]
+fn dual_eigenvalues_are_finite_at_a_double_eigenvalue() {
+    use num_dual::Dual64;
+    let d = |re: f64, eps: f64| Dual64::new(re, eps);
+    let two = SMatrix::<Dual64, 2, 2>::new(d(1.0, 0.3), d(0.0, 0.1), d(0.0, 0.1), d(1.0, -0.2));
+    let w2 = symmetric_eigenvalues(&two);
+    assert!(
+        w2.iter().all(|x| x.re == 1.0 && x.eps.is_finite()),
+        "{w2:?}"
+    );
+    let da = [[0.3, 0.1, 0.2], [0.1, -0.2, 0.05], [0.2, 0.05, 0.7]];
+    let a = SMatrix::<Dual64, 3, 3>::from_fn(|i, j| {
+        d(if i == j { [1.0, 1.0, 2.0][i] } else { 0.0 }, da[i][j])
+    });
+    let w3 = symmetric_eigenvalues(&a);
+    assert!(w3.iter().all(|x| x.eps.is_finite()), "{w3:?}");
+    assert!((w3[0].eps - 0.05).abs() < 1e-12 && (w3[1].eps - 0.05).abs() < 1e-12);
+    assert!((w3.iter().map(|x| x.eps).sum::<f64>() - 0.8).abs() < 1e-12);
 }
 
 /// `spd_inverse` of Q D Qᵀ (Q from the QR of `v`, D from 1 down to 10^-log_kappa) with rows
