@@ -564,7 +564,18 @@ fn bad_options_exit_2_without_panicking() {
             "metrics robots/none/none.urdf --tip l --q 0".into(),
             &["none.urdf"],
         ),
-        (format!("metrics {PUMA} --q {PUMA_Q0}"), &["--tip"]),
+        (
+            format!("{m} --q {PUMA_Q0} --alpha -1,0,0"),
+            &["--alpha", ">= 0"],
+        ),
+        (
+            format!("{m} --q {PUMA_Q0} --all --singular-ratio 0"),
+            &["singular ratio", "1e-7"],
+        ),
+        (
+            format!("inspect {PUMA} --tip link6 --lock joint2=0 --lock joint2=0.5"),
+            &["joint2", "locked twice"],
+        ),
         (format!("metrics {BRANCHED} --q 0,0,0"), &["--tip"]),
         (
             format!("inspect {PUMA} --actuators robots/none/a.toml"),
@@ -903,4 +914,81 @@ fn analyze_stops_cleanly_on_ctrl_c_with_a_partial_result() {
     assert_eq!(v["stats"]["partial"], json!(true));
     let done = v["stats"]["n_samples"].as_u64().unwrap();
     assert!(done > 0 && done < 4_000_000, "{done}");
+}
+
+/// Output that cannot be written is an error, not a panic: a full disk (/dev/full) exits 3
+/// with a message; a reader that goes away (`| head`) ends the run quietly with exit 0.
+#[test]
+fn unwritable_output_is_an_error_and_a_closed_pipe_is_not() {
+    use std::process::Stdio;
+    let bin = env!("CARGO_BIN_EXE_artisan-design");
+    let args = ["inspect", PUMA, "--tip", "link6"];
+    if let Ok(full) = fs::OpenOptions::new().write(true).open("/dev/full") {
+        let out = Command::new(bin)
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(full)
+            .output()
+            .expect("cannot start artisan-design");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "stderr: {err}");
+        assert!(err.contains("cannot write to standard output") && !err.contains("panicked"));
+    }
+    let mut child = Command::new(bin)
+        .args([
+            "metrics",
+            PUMA,
+            "--tip",
+            "link6",
+            "--task",
+            "pose",
+            "--configs",
+        ])
+        .arg(write_file(
+            &std::env::temp_dir(),
+            "artisan-pipe-configs.json",
+            &serde_json::to_string(&vec![json!({"q": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]}); 3000])
+                .unwrap(),
+        ))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("cannot start artisan-design");
+    drop(child.stdout.take()); // the reader goes away before anything is read
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "stderr: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The acceleration metrics need torques and speeds: a URDF whose `<limit effort>` is 0 (or
+/// missing) with no actuator file is refused by `analyze` and `metrics --all`, naming the
+/// joint (it used to run, with a_min < 0 and κ(E0) = ∞ everywhere); a task with more
+/// dimensions than the chain has joints is refused by `analyze` up front.
+#[test]
+fn missing_torques_and_a_too_large_task_are_bad_input() {
+    // The ARTISAN-like arm without its actuator file, joint3's <limit effort> set to 0.
+    let text = fs::read_to_string("robots/artisan4/artisan4.urdf").unwrap();
+    let line = r#"<limit lower="-2.6179938779914944" upper="2.6179938779914944" effort="89.4" velocity="2.40"/>"#;
+    assert!(text.contains(line), "the test's URDF line is gone");
+    let dir = std::env::temp_dir().join("artisan-zero-effort");
+    fs::create_dir_all(&dir).unwrap();
+    let urdf = write_file(
+        &dir,
+        "zero_effort.urdf",
+        &text.replace(line, &line.replace("89.4", "0")),
+    );
+    let common = ["--tip", "wrist"];
+    let mut analyze = vec!["analyze", urdf.as_str(), "--samples", "64"];
+    analyze.extend(common);
+    assert_bad_input(&analyze, &["joint3", "peak torque"]);
+    let mut metrics = vec!["metrics", urdf.as_str(), "--q", "0.1,0.2,0.3,0.4", "--all"];
+    metrics.extend(common);
+    assert_bad_input(&metrics, &["joint3", "peak torque"]);
+    // Without the acceleration metrics the same file is fine.
+    let mut dynamics = vec!["metrics", urdf.as_str(), "--q", "0.1,0.2,0.3,0.4"];
+    dynamics.extend(common);
+    run_ok(&dynamics);
+    assert_bad_input(&["analyze", PLANAR], &["3 dimensions", "2 joints"]);
 }

@@ -1,7 +1,7 @@
 //! `artisan-design analyze`: statistics of every metric over the joint workspace.
 
 use crate::metrics::{MetricOptions, Task};
-use crate::robot::{bad_input, input_error, parse_list, Numbers, RobotArgs};
+use crate::robot::{bad_input, input_error, parse_list, require_torques, Numbers, RobotArgs};
 use anyhow::Result;
 use artisan_dynamics::Model;
 use artisan_opspace::{CostWeights, Settings};
@@ -98,6 +98,20 @@ fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
         return bad_input(format!("--point takes 3 numbers, got {}", p.len()));
     }
     let (settings, _) = args.metric.settings([p[0], p[1], p[2]])?;
+    let m = match args.task {
+        Task::Position => 3,
+        Task::Pose => 6,
+    };
+    if m > model.nq() {
+        return bad_input(format!(
+            "--task {} has {m} dimensions but the chain to `{}` has only {} joints: no \
+             configuration has an operational-space inertia",
+            format!("{:?}", args.task).to_lowercase(),
+            model.tip_link(),
+            model.nq()
+        ));
+    }
+    require_torques(model, &args.robot.robot)?;
     let domain = joint_domain(model, !args.keep_vertical).map_err(input_error)?;
     let free = domain.free_dims().len();
     if args.samples == 0 || args.replicates == 0 {
@@ -230,7 +244,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         calibrated,
         &switched_off,
         elapsed,
-    );
+    )?;
     if let Some(path) = &args.json {
         let out = json!({
             "robot": model.name(),
@@ -294,15 +308,15 @@ fn write_map(
         "task-space map computed in {:.2} s",
         started.elapsed().as_secs_f64()
     );
-    println!(
+    outln!(
         "\ntask-space map, {}×{} grid in the arm's vertical plane: {} of {} points reachable",
         grid.nu,
         grid.nv,
         map.n_reachable,
         map.points.len()
     );
-    println!("{}", map.accuracy.statement);
-    println!(
+    outln!("{}", map.accuracy.statement);
+    outln!(
         "\n{:<24} {:>14} {:>14} {:>14}   (mean over reachable positions of the value over the self-motion)",
         "metric", "smallest", "mean", "largest"
     );
@@ -321,7 +335,7 @@ fn write_map(
             map.position_average(k, p)
                 .map_or("-".to_string(), |(v, _)| fmt(v))
         };
-        println!(
+        outln!(
             "{:<24} {:>14} {:>14} {:>14}",
             name,
             cell(Pick::Min),
@@ -356,9 +370,9 @@ fn print_table(
     calibrated: bool,
     off: &[&str],
     elapsed: f64,
-) {
+) -> anyhow::Result<()> {
     let names: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();
-    println!(
+    outln!(
         "{} to `{}`: {} joints ({}), task {:?}",
         model.name(),
         model.tip_link(),
@@ -367,25 +381,29 @@ fn print_table(
         args.task
     );
     if !stats.dropped.is_empty() && first_joint_is_vertical(model) {
-        println!(
+        outln!(
             "{} turns about the vertical: no metric depends on it, so it is integrated out (held at {})",
             names[0], stats.dropped[0].value
         );
     }
     for &d in &stats.free_dims {
-        println!(
+        outln!(
             "  {:<12} [{:.4}, {:.4}]",
             names[d],
             plan.domain.lower()[d],
             plan.domain.upper()[d]
         );
     }
-    println!(
+    outln!(
         "{:?}, {} samples ({} with w > 0, {} left out), weighted fraction of the box {:.3}",
-        stats.sampler, stats.n_samples, stats.n_positive, stats.n_excluded, stats.mean_weight
+        stats.sampler,
+        stats.n_samples,
+        stats.n_positive,
+        stats.n_excluded,
+        stats.mean_weight
     );
     eprintln!("computed in {elapsed:.2} s");
-    println!(
+    outln!(
         "cost weights{}: alpha = {:.4e}, {:.4e}, {:.4e}; w = {:.4e}, {:.4e}, {:.4e}",
         if calibrated {
             " (balanced at this design, SPEC §4)"
@@ -400,17 +418,26 @@ fn print_table(
         weights.w[2]
     );
     if !off.is_empty() {
-        println!(
+        outln!(
             "switched off: {} (a half of the term is not finite over the workspace)",
             off.join(", ")
         );
     }
-    println!(
+    outln!(
         "\n{:<24} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>11} {:>8}",
-        "metric", "mean", "± error", "median", "min", "max", "std", "std/mean", "unit", "inf %"
+        "metric",
+        "mean",
+        "± error",
+        "median",
+        "min",
+        "max",
+        "std",
+        "std/mean",
+        "unit",
+        "inf %"
     );
     for (m, (_, unit)) in stats.metrics.iter().zip(ROBOT_METRICS.iter()) {
-        println!(
+        outln!(
             "{:<24} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>11} {:>8.2}",
             m.name,
             fmt(m.mean),
@@ -424,4 +451,5 @@ fn print_table(
             100.0 * m.nonfinite_fraction
         );
     }
+    Ok(())
 }

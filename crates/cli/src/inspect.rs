@@ -54,12 +54,12 @@ pub fn run(args: &InspectArgs) -> Result<()> {
         )
     });
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&to_json(d, model.as_ref(), actuators))?
         );
     } else {
-        print_text(d, model.as_ref(), actuators);
+        print_text(d, model.as_ref(), actuators)?;
     }
     Ok(())
 }
@@ -125,24 +125,35 @@ fn to_json(
     })
 }
 
-fn print_text(d: &RobotDescription, model: Option<&Model>, actuators: Option<String>) {
-    println!(
+fn print_text(
+    d: &RobotDescription,
+    model: Option<&Model>,
+    actuators: Option<String>,
+) -> anyhow::Result<()> {
+    outln!(
         "robot `{}`: {} links, {} joints, total mass {:.4} kg",
         d.name,
         d.links.len(),
         d.joints.len(),
         d.total_mass()
     );
-    println!(
+    outln!(
         "actuators: {}",
         actuators.unwrap_or_else(|| {
             "none (peak torque and speed from the URDF <limit>, no rotor inertia)".into()
         })
     );
-    println!("\njoints (limits in rad or m, effort N·m or N, velocity rad/s or m/s):");
-    println!(
+    outln!("\njoints (limits in rad or m, effort N·m or N, velocity rad/s or m/s):");
+    outln!(
         "  {:<18} {:<10} {:<28} {:>22} {:>9} {:>9} {:>9} {:>9}",
-        "name", "type", "parent -> child", "axis", "lower", "upper", "effort", "velocity"
+        "name",
+        "type",
+        "parent -> child",
+        "axis",
+        "lower",
+        "upper",
+        "effort",
+        "velocity"
     );
     for j in &d.joints {
         let axis = format!("({:.3}, {:.3}, {:.3})", j.axis.x, j.axis.y, j.axis.z);
@@ -152,7 +163,7 @@ fn print_text(d: &RobotDescription, model: Option<&Model>, actuators: Option<Str
         } else {
             ("-".into(), "-".into())
         };
-        println!(
+        outln!(
             "  {:<18} {:<10} {:<28} {:>22} {:>9} {:>9} {:>9.3} {:>9.3}",
             j.name,
             kind_name(j.kind),
@@ -164,39 +175,45 @@ fn print_text(d: &RobotDescription, model: Option<&Model>, actuators: Option<Str
             j.velocity
         );
     }
-    println!("\nlinks (mass kg, centre of mass in the link frame, m):");
+    outln!("\nlinks (mass kg, centre of mass in the link frame, m):");
     for l in &d.links {
         match &l.inertial {
-            Some(i) => println!(
+            Some(i) => outln!(
                 "  {:<18} {:>9.4}  ({:.4}, {:.4}, {:.4})",
-                l.name, i.mass, i.com.x, i.com.y, i.com.z
+                l.name,
+                i.mass,
+                i.com.x,
+                i.com.y,
+                i.com.z
             ),
-            None => println!("  {:<18} {:>9}  (no <inertial>: massless)", l.name, "0"),
+            None => outln!("  {:<18} {:>9}  (no <inertial>: massless)", l.name, "0"),
         }
     }
     let Some(m) = model else {
-        println!(
+        outln!(
             "\nend links: {} (choose one with --tip to see a chain)",
             d.leaves().join(", ")
         );
-        return;
+        return Ok(());
     };
     let names: Vec<&str> = m.joints().iter().map(|j| j.name.as_str()).collect();
-    println!(
+    outln!(
         "\nchain to tip `{}`: {} active joints: {}",
         m.tip_link(),
         m.nq(),
         names.join(" -> ")
     );
     for (n, v) in m.locked() {
-        println!("  locked: {n} = {v}");
+        outln!("  locked: {n} = {v}");
     }
-    println!("bodies (links merged through fixed, locked and off-chain joints; mass kg, centre of mass m in the joint frame):");
-    println!(
+    outln!("bodies (links merged through fixed, locked and off-chain joints; mass kg, centre of mass m in the joint frame):");
+    outln!(
         "  {:<8} {:>9}  {:<28} links",
-        "body", "mass", "centre of mass"
+        "body",
+        "mass",
+        "centre of mass"
     );
-    println!(
+    outln!(
         "  {:<8} {:>9.4}  {:<28} {}",
         "base",
         m.base().inertia.mass,
@@ -205,7 +222,7 @@ fn print_text(d: &RobotDescription, model: Option<&Model>, actuators: Option<Str
     );
     for (j, b) in m.joints().iter().zip(m.bodies()) {
         let c = b.inertia.com;
-        println!(
+        outln!(
             "  {:<8} {:>9.4}  {:<28} {}",
             j.name,
             b.inertia.mass,
@@ -213,22 +230,28 @@ fn print_text(d: &RobotDescription, model: Option<&Model>, actuators: Option<Str
             b.links.join(", ")
         );
     }
-    println!(
+    outln!(
         "total mass {:.4} kg, moving mass {:.4} kg",
         m.total_mass(),
         m.moving_mass()
     );
-    println!("\nactuators (joint side; rotor inertia motor side):");
-    println!(
+    outln!("\nactuators (joint side; rotor inertia motor side):");
+    outln!(
         "  {:<18} {:>10} {:>12} {:>12} {:>12} {:>10} {:>10}",
-        "joint", "gear G", "Jm kg·m²", "G²Jm kg·m²", "peak torque", "max speed", "no-load"
+        "joint",
+        "gear G",
+        "Jm kg·m²",
+        "G²Jm kg·m²",
+        "peak torque",
+        "max speed",
+        "no-load"
     );
     for j in m.joints() {
         let a = &j.actuator;
         let nl = a
             .no_load_speed
             .map_or("-".to_string(), |w| format!("{w:.3}"));
-        println!(
+        outln!(
             "  {:<18} {:>10.4} {:>12.4e} {:>12.5} {:>12.3} {:>10.3} {:>10}",
             j.name,
             a.gear_ratio,
@@ -239,4 +262,5 @@ fn print_text(d: &RobotDescription, model: Option<&Model>, actuators: Option<Str
             nl
         );
     }
+    Ok(())
 }

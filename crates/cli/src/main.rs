@@ -1,8 +1,18 @@
 //! `artisan-design`: dynamic design optimization of robot manipulators.
 //!
 //! Exit codes: 0 success, 1 an optimization that did not converge (its report is still
-//! written), 2 bad input (a file, an option or a value), 3 an internal error, 130 interrupted
-//! by Ctrl-C (the partial result is reported).
+//! written), 2 bad input (a file, an option or a value), 3 an internal error or unwritable
+//! output (a closed pipe ends the output with 0), 130 interrupted by Ctrl-C (the partial result
+//! is reported).
+
+/// `println!` that returns the write error (as [`OutputError`]) instead of panicking: a closed
+/// pipe (`| head`) or a full disk must not abort the program.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*).map_err($crate::OutputError)?
+    }};
+}
 
 mod analyze;
 mod inspect;
@@ -19,8 +29,8 @@ Examples:
   artisan-design metrics robots/puma560/puma560.urdf --tip link6 --q 0,0,0,0,0,0
   artisan-design metrics robots/artisan4/artisan4.urdf --tip wrist --configs configs.json
 
-Exit codes: 0 success, 1 optimization not converged (report written), 2 bad input, 3 internal error,
-130 interrupted (partial results reported).";
+Exit codes: 0 success, 1 optimization not converged (report written), 2 bad input, 3 internal error
+or unwritable output, 130 interrupted (partial results reported).";
 
 /// Dynamic design optimization of robot manipulators (operational-space formulation).
 #[derive(Parser, Debug)]
@@ -49,6 +59,18 @@ enum Command {
     Analyze(analyze::AnalyzeArgs),
 }
 
+/// Standard output could not be written.
+#[derive(Debug)]
+pub struct OutputError(pub std::io::Error);
+
+impl std::fmt::Display for OutputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot write to standard output: {}", self.0)
+    }
+}
+
+impl std::error::Error for OutputError {}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
@@ -60,6 +82,12 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(130),
         Err(e) => {
+            // A reader that went away (`| head`) ends the output, as for any Unix filter.
+            if let Some(OutputError(io)) = e.downcast_ref::<OutputError>() {
+                if io.kind() == std::io::ErrorKind::BrokenPipe {
+                    return ExitCode::SUCCESS;
+                }
+            }
             eprintln!("error: {e:#}");
             if e.downcast_ref::<robot::InputError>().is_some() {
                 ExitCode::from(2)

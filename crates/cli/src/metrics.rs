@@ -1,6 +1,6 @@
 //! `artisan-design metrics`: every kinematic and dynamic quantity at given configurations.
 
-use crate::robot::{bad_input, parse_list, read_configs, Numbers, RobotArgs};
+use crate::robot::{bad_input, parse_list, read_configs, require_torques, Numbers, RobotArgs};
 use anyhow::Result;
 use artisan_dynamics::{
     coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, jdot_qd, Data, Model,
@@ -66,14 +66,19 @@ pub struct MetricOptions {
     /// α1 (kg), α2, α3 (s²/m) of C1 = ‖Λ‖ + α1 κ(Λ), C2 = 1/‖E0‖ + α2 κ(E0), C3 = 1/‖Ev‖ + α3 κ(Ev).
     /// Default: 1, 1, 1 for `metrics`; for `analyze`, the values that balance each term's two
     /// halves over the workspace (SPEC §4), printed.
-    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_list)]
+    #[arg(long, value_name = "A1,A2,A3", value_parser = parse_list, allow_hyphen_values = true)]
     pub alpha: Option<Numbers>,
     /// Weights w1, w2, w3 of C = w1 C1 + w2 C2 + w3 C3 (0 switches a term off). Default: 1, 1, 1
     /// for `metrics`; for `analyze`, 1 / mean Cᵢ so that every term is 1 (printed).
-    #[arg(long, value_name = "W1,W2,W3", value_parser = parse_list)]
+    #[arg(long, value_name = "W1,W2,W3", value_parser = parse_list, allow_hyphen_values = true)]
     pub weights: Option<Numbers>,
     /// Characteristic length L (m) weighting angular accelerations for --task pose.
-    #[arg(long, value_name = "L", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "L",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
     pub length: f64,
     /// Matrix norm and condition number.
     #[arg(long, value_enum, default_value = "spectral")]
@@ -82,10 +87,20 @@ pub struct MetricOptions {
     #[arg(long, value_enum, default_value = "projected")]
     pub gravity_bound: GravityArg,
     /// Fraction of the maximum joint speeds at which Nv and a_min_v are evaluated.
-    #[arg(long, value_name = "F", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
     pub speed_fraction: f64,
-    /// Flag a configuration as singular below this σ_min(WJ)/σ_max(WJ).
-    #[arg(long, value_name = "R", default_value_t = 1e-4)]
+    /// Flag a configuration as singular below this σ_min(WJ)/σ_max(WJ) (in [1e-7, 1)).
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 1e-4,
+        allow_hyphen_values = true
+    )]
     pub singular_ratio: f64,
 }
 
@@ -336,9 +351,6 @@ pub fn dynamics_entry(
 
 /// Runs `metrics`.
 pub fn run(args: &MetricsArgs) -> Result<()> {
-    if args.robot.tip.is_none() {
-        return bad_input("metrics needs --tip LINK (the link that carries the operational point)");
-    }
     let (_, model) = args.robot.model()?;
     let n = model.nq();
     let p = &args.point.0;
@@ -382,6 +394,9 @@ pub fn run(args: &MetricsArgs) -> Result<()> {
     let mut data = Data::new(&model);
     let task = args.task.unwrap_or(Task::Position);
     let all = args.all || args.task.is_some();
+    if all {
+        require_torques(&model, &args.robot.robot)?;
+    }
     let (settings, weights) = args.metric.settings([p[0], p[1], p[2]])?;
     let mut m3 = Metrics::<f64, 3>::new(&model);
     let mut m6 = Metrics::<f64, 6>::new(&model);
@@ -416,6 +431,6 @@ pub fn run(args: &MetricsArgs) -> Result<()> {
         "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
         "configs": entries,
     });
-    println!("{}", serde_json::to_string(&out)?);
+    outln!("{}", serde_json::to_string(&out)?);
     Ok(())
 }

@@ -110,6 +110,41 @@ impl Loaded {
     }
 }
 
+/// Fails (bad input) unless every joint of the chain has a finite peak torque and maximum speed
+/// above 0: the acceleration metrics (N0, Nv, E0, Ev, a_min, C2, C3) are made of them. Values
+/// from an actuator file are checked when it is read, so a bad one here came from the URDF's
+/// `<limit effort velocity>` (0 when the attribute or the element is missing).
+pub fn require_torques(model: &Model, robot: &Path) -> Result<()> {
+    let bad: Vec<String> = model
+        .joints()
+        .iter()
+        .filter(|j| {
+            let a = &j.actuator;
+            !(a.peak_torque.is_finite()
+                && a.peak_torque > 0.0
+                && a.max_speed.is_finite()
+                && a.max_speed > 0.0)
+        })
+        .map(|j| {
+            format!(
+                "{} (effort {}, velocity {})",
+                j.name, j.actuator.peak_torque, j.actuator.max_speed
+            )
+        })
+        .collect();
+    if bad.is_empty() {
+        return Ok(());
+    }
+    bad_input(format!(
+        "{}: the acceleration metrics need each joint's peak torque and maximum speed, finite \
+         and > 0; {} {} them (the URDF's <limit effort velocity> gives 0 or nothing, and no \
+         actuator file has an entry): give them in either (see --actuators)",
+        robot.display(),
+        bad.join(", "),
+        if bad.len() == 1 { "lacks" } else { "lack" }
+    ))
+}
+
 /// Marks an error as bad input (exit code 2).
 #[derive(Debug)]
 pub struct InputError(pub String);

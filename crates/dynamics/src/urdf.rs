@@ -390,8 +390,8 @@ impl RobotDescription {
                 upper = f64::INFINITY;
             }
             for (v, what) in [(lim.effort, "effort"), (lim.velocity, "velocity")] {
-                if v.is_nan() || v < 0.0 {
-                    return Err(bad(format!("<limit {what}> = {v} must be >= 0")));
+                if !v.is_finite() || v < 0.0 {
+                    return Err(bad(format!("<limit {what}> = {v} must be finite and >= 0")));
                 }
             }
             parent_joint[child] = Some(k);
@@ -553,6 +553,9 @@ impl RobotDescription {
                     "value {v} is outside its limits [{}, {}]",
                     jd.lower, jd.upper
                 )));
+            }
+            if lock_value[j].is_some() {
+                return Err(bad("it is locked twice".into()));
             }
             lock_value[j] = Some(*v);
         }
