@@ -862,6 +862,46 @@ fn analyze_rejects_bad_options() {
             vec!["analyze", ARTISAN, "--tip", "wrist", "--method", "magic"],
             "magic",
         ),
+        // Checked before the run, not after it.
+        (
+            vec![
+                "analyze",
+                ARTISAN,
+                "--tip",
+                "wrist",
+                "--map",
+                "m.json",
+                "--map-step",
+                "0",
+            ],
+            "map-step",
+        ),
+        (
+            vec![
+                "analyze",
+                ARTISAN,
+                "--tip",
+                "wrist",
+                "--json",
+                "/nonexistent/dir/a.json",
+            ],
+            "does not exist",
+        ),
+        (
+            vec![
+                "analyze",
+                ARTISAN,
+                "--tip",
+                "wrist",
+                "--replicates",
+                "1000000000",
+            ],
+            "replicates",
+        ),
+        (
+            vec!["analyze", ARTISAN, "--tip", "wrist", "--threads", "100000"],
+            "threads",
+        ),
     ] {
         for p in bad_input_problems(&args, &[needle]) {
             problems.push(format!("{args:?}: {p}"));
@@ -991,4 +1031,22 @@ fn missing_torques_and_a_too_large_task_are_bad_input() {
     dynamics.extend(common);
     run_ok(&dynamics);
     assert_bad_input(&["analyze", PLANAR], &["3 dimensions", "2 joints"]);
+}
+
+/// An actuator file without an entry for a chain joint is used, with a warning naming the joint
+/// (it silently fell back to the URDF's <limit> and no rotor inertia).
+#[test]
+fn an_actuator_file_missing_a_joint_is_warned_about() {
+    let text = fs::read_to_string("robots/artisan4/actuators.toml").unwrap();
+    let cut = text
+        .find("[joint4]")
+        .expect("the file has a [joint4] table");
+    let dir = std::env::temp_dir().join("artisan-missing-actuator");
+    fs::create_dir_all(&dir).unwrap();
+    let file = write_file(&dir, "actuators.toml", &text[..cut]);
+    let (code, _, err) = run(&["inspect", ARTISAN, "--tip", "wrist", "--actuators", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning") && err.contains("joint4"), "{err}");
+    let (_, _, err) = run(&["inspect", ARTISAN, "--tip", "wrist"]);
+    assert!(!err.contains("warning"), "{err}");
 }

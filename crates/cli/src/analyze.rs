@@ -52,10 +52,11 @@ pub struct AnalyzeArgs {
     /// Seed of the scrambling (Sobol) or the random stream (Monte Carlo).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Independent replicates for the error estimate of the means (Sobol, Monte Carlo).
+    /// Independent replicates for the error estimate of the means (Sobol, Monte Carlo), at
+    /// most 1024.
     #[arg(long, default_value_t = 4)]
     pub replicates: usize,
-    /// Worker threads (default: all cores). The result is the same bit for bit.
+    /// Worker threads (default: all cores; at most 1024). The result is the same bit for bit.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Integrate over every joint, even a first joint whose axis is vertical.
@@ -82,6 +83,11 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "RAD", default_value_t = 0.02, requires = "map")]
     pub map_step: f64,
 }
+
+/// Upper bound of `--replicates`.
+const MAX_REPLICATES: usize = 1024;
+/// Upper bound of `--threads`.
+const MAX_THREADS: usize = 1024;
 
 /// The metric settings, the domain and the sampler of an analysis.
 struct Plan {
@@ -116,6 +122,39 @@ fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
     let free = domain.free_dims().len();
     if args.samples == 0 || args.replicates == 0 {
         return bad_input("--samples and --replicates must be at least 1");
+    }
+    // Bounds that keep a typo from exhausting memory or threads (each replicate holds its own
+    // accumulators; each thread its own scratch).
+    if args.replicates > MAX_REPLICATES {
+        return bad_input(format!("--replicates must be at most {MAX_REPLICATES}"));
+    }
+    if args.threads.is_some_and(|t| t > MAX_THREADS) {
+        return bad_input(format!("--threads must be at most {MAX_THREADS}"));
+    }
+    // Everything the map and the output files need is checked before the (long) run.
+    if args.map.is_some() {
+        if args.task != Task::Position {
+            return bad_input("--map needs --task position (maps are of the point's position)");
+        }
+        if args.map_grid < 2 {
+            return bad_input("--map-grid must be at least 2");
+        }
+        if !(args.map_step.is_finite() && args.map_step > 0.0) {
+            return bad_input(format!(
+                "--map-step {} must be a positive number of radians",
+                args.map_step
+            ));
+        }
+    }
+    for path in [&args.json, &args.map].into_iter().flatten() {
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+        if dir.is_some_and(|d| !d.is_dir()) {
+            return bad_input(format!(
+                "{}: the directory {} does not exist",
+                path.display(),
+                dir.unwrap().display()
+            ));
+        }
     }
     let sampler = match args.method {
         Method::Sobol => Sampler::Sobol {
@@ -289,12 +328,7 @@ fn write_map(
     path: &std::path::Path,
 ) -> Result<()> {
     use artisan_workspace::taskmap::{task_map, Pick, PlaneGrid, TaskMapOptions};
-    if args.task != Task::Position {
-        return bad_input("--map needs --task position (maps are of the point's position)");
-    }
-    if args.map_grid < 2 {
-        return bad_input("--map-grid must be at least 2");
-    }
+    // (--task, --map-grid and --map-step were checked by `plan`.)
     let grid = PlaneGrid::arm_plane(model, &plan.settings, args.map_grid);
     let options = TaskMapOptions {
         self_motion_step: args.map_step,

@@ -98,15 +98,34 @@ impl RobotArgs {
 }
 
 impl Loaded {
-    /// Builds the chain to `tip` with `locks`.
+    /// Builds the chain to `tip` with `locks`. Warns (stderr) about chain joints that the
+    /// actuator file has no entry for: they take the URDF's `<limit>` and no rotor inertia.
     pub fn model(&self, tip: Option<String>, locks: Vec<(String, f64)>) -> Result<Model> {
-        self.description
+        let model = self
+            .description
             .build_model(&ChainOptions {
                 tip,
                 locks,
                 actuators: self.actuators.clone(),
             })
-            .map_err(input_error)
+            .map_err(input_error)?;
+        if let (Some(table), Some((file, _))) = (&self.actuators, &self.actuators_file) {
+            let missing: Vec<&str> = model
+                .joints()
+                .iter()
+                .map(|j| j.name.as_str())
+                .filter(|n| !table.entries.contains_key(*n))
+                .collect();
+            if !missing.is_empty() {
+                eprintln!(
+                    "warning: {} has no entry for {}: the URDF's <limit effort velocity> and no \
+                     rotor inertia are used there",
+                    file.display(),
+                    missing.join(", ")
+                );
+            }
+        }
+        Ok(model)
     }
 }
 
