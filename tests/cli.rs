@@ -1050,3 +1050,24 @@ fn an_actuator_file_missing_a_joint_is_warned_about() {
     let (_, _, err) = run(&["inspect", ARTISAN, "--tip", "wrist"]);
     assert!(!err.contains("warning"), "{err}");
 }
+
+/// A joint whose lower and upper limits are equal cannot move: `analyze` holds it there and
+/// says so (it failed with "dimension 2: lower bound 0.5 is not below upper bound 0.5").
+#[test]
+fn a_joint_with_equal_limits_is_held_still() {
+    let text = fs::read_to_string(ARTISAN).unwrap();
+    let line = r#"<limit lower="-2.6179938779914944" upper="2.6179938779914944" effort="40" velocity="3.25"/>"#;
+    assert!(text.contains(line), "the test's URDF line is gone");
+    let dir = std::env::temp_dir().join("artisan-equal-limits");
+    fs::create_dir_all(&dir).unwrap();
+    fs::copy("robots/artisan4/actuators.toml", dir.join("actuators.toml")).unwrap();
+    let pinned = line
+        .replace("-2.6179938779914944", "0.5")
+        .replace("upper=\"2.6179938779914944\"", "upper=\"0.5\"");
+    let urdf = write_file(&dir, "equal.urdf", &text.replace(line, &pinned));
+    let out = run_ok(&["analyze", &urdf, "--tip", "wrist", "--samples", "256"]);
+    assert!(
+        out.contains("joint4 has equal lower and upper limits") && out.contains("held at 0.5"),
+        "{out}"
+    );
+}

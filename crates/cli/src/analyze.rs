@@ -414,11 +414,20 @@ fn print_table(
         names.join(", "),
         args.task
     );
-    if !stats.dropped.is_empty() && first_joint_is_vertical(model) {
-        outln!(
-            "{} turns about the vertical: no metric depends on it, so it is integrated out (held at {})",
-            names[0], stats.dropped[0].value
-        );
+    let (lo, hi) = model.limits();
+    for d in &stats.dropped {
+        if lo[d.index] == hi[d.index] {
+            outln!(
+                "{} has equal lower and upper limits: it cannot move and is held at {}",
+                names[d.index],
+                d.value
+            );
+        } else if d.index == 0 && first_joint_is_vertical(model) {
+            outln!(
+                "{} turns about the vertical: no metric depends on it, so it is integrated out (held at {})",
+                names[0], d.value
+            );
+        }
     }
     for &d in &stats.free_dims {
         outln!(

@@ -190,7 +190,8 @@ pub fn first_joint_is_vertical(model: &Model) -> bool {
 
 /// The joint box of `model` from its limits (a continuous joint gets [−π, π]), with the
 /// first joint integrated out (held at 0, or its nearest limit) when it is vertical and
-/// `drop_vertical` is set.
+/// `drop_vertical` is set. A joint whose lower and upper limits are equal cannot move: it is
+/// held at that value (a fixed dimension), as if locked.
 pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
     let pi = std::f64::consts::PI;
     let (mut lo, mut hi) = model.limits();
@@ -200,8 +201,15 @@ pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
             *h = pi;
         }
     }
-    let mut d = Domain::new(lo.clone(), hi.clone())?;
-    if drop_vertical && first_joint_is_vertical(model) {
+    let pinned: Vec<usize> = (0..lo.len()).filter(|&i| lo[i] == hi[i]).collect();
+    let widened: Vec<f64> = (0..hi.len())
+        .map(|i| if lo[i] == hi[i] { lo[i] + 1.0 } else { hi[i] })
+        .collect();
+    let mut d = Domain::new(lo.clone(), widened)?;
+    for &i in &pinned {
+        d = d.fix(i, lo[i])?;
+    }
+    if drop_vertical && first_joint_is_vertical(model) && !pinned.contains(&0) {
         d = d.fix(0, 0.0f64.clamp(lo[0], hi[0]))?;
     }
     Ok(d)
