@@ -578,6 +578,10 @@ fn bad_options_exit_2_without_panicking() {
         ),
         (format!("metrics {BRANCHED} --q 0,0,0"), &["--tip"]),
         (
+            format!("inspect {BRANCHED} --lock nosuch=5"),
+            &["--lock", "--tip"],
+        ),
+        (
             format!("inspect {PUMA} --actuators robots/none/a.toml"),
             &["a.toml"],
         ),

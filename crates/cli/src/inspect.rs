@@ -39,6 +39,13 @@ pub fn run(args: &InspectArgs) -> Result<()> {
     let d = &loaded.description;
     // Without --tip, a tree with several leaves is listed without a chain.
     let model = match (&args.robot.tip, d.leaves().len()) {
+        (None, l) if l != 1 && !args.robot.locks.is_empty() => {
+            return crate::robot::bad_input(format!(
+                "{}: --lock applies to a chain, and the robot has {l} end links: choose one \
+                 with --tip",
+                args.robot.robot.display()
+            ));
+        }
         (None, l) if l != 1 => None,
         _ => Some(loaded.model(args.robot.tip.clone(), args.robot.locks.clone())?),
     };
