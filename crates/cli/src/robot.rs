@@ -206,16 +206,16 @@ pub fn read_configs(path: &Path, n: usize) -> Result<Vec<(Vec<f64>, Vec<f64>)>> 
     })?;
     let mut out = Vec::with_capacity(list.len());
     for (k, c) in list.into_iter().enumerate() {
-        let qd = c.qd.unwrap_or_else(|| vec![0.0; n]);
-        if c.q.len() != n || qd.len() != n {
+        let qd_len = c.qd.as_ref().map(Vec::len);
+        if c.q.len() != n || qd_len.is_some_and(|l| l != n) {
             return bad_input(format!(
-                "{}: configuration {k} has {} q and {} qd values; the chain has {n} joints",
+                "{}: configuration {k} has {} q{} values; the chain has {n} joints",
                 path.display(),
                 c.q.len(),
-                qd.len()
+                qd_len.map_or(String::new(), |l| format!(" and {l} qd"))
             ));
         }
-        out.push((c.q, qd));
+        out.push((c.q, c.qd.unwrap_or_else(|| vec![0.0; n])));
     }
     if out.is_empty() {
         bail!(InputError(format!("{}: no configuration", path.display())));
