@@ -199,6 +199,51 @@ fn scan_xml(text: &str, file: &Option<PathBuf>) -> Result<XmlIndex, ModelError> 
     Ok(index)
 }
 
+/// The first numeric URDF attribute that is missing or does not parse, with its line, for the
+/// message of a document urdf-rs refused (it reports neither the element nor the line).
+fn locate_bad_attribute(text: &str) -> Option<(usize, String)> {
+    // (element, attribute, how many numbers, required)
+    const NUMERIC: [(&str, &str, usize, bool); 14] = [
+        ("mass", "value", 1, true),
+        ("inertia", "ixx", 1, true),
+        ("inertia", "ixy", 1, true),
+        ("inertia", "ixz", 1, true),
+        ("inertia", "iyy", 1, true),
+        ("inertia", "iyz", 1, true),
+        ("inertia", "izz", 1, true),
+        ("origin", "xyz", 3, false),
+        ("origin", "rpy", 3, false),
+        ("axis", "xyz", 3, false),
+        ("limit", "lower", 1, false),
+        ("limit", "upper", 1, false),
+        ("limit", "effort", 1, false),
+        ("limit", "velocity", 1, false),
+    ];
+    let doc = roxmltree::Document::parse(text).ok()?;
+    for node in doc.descendants().filter(|n| n.is_element()) {
+        let tag = node.tag_name().name();
+        for &(_, attr, count, required) in NUMERIC.iter().filter(|(t, ..)| *t == tag) {
+            let line = doc.text_pos_at(node.range().start).row as usize;
+            let Some(v) = node.attribute(attr) else {
+                if required {
+                    return Some((line, format!("<{tag}> has no `{attr}` attribute")));
+                }
+                continue;
+            };
+            let tokens: Vec<&str> = v.split_whitespace().collect();
+            if tokens.len() != count || tokens.iter().any(|t| t.parse::<f64>().is_err()) {
+                let expected = if count == 1 {
+                    "a number".to_string()
+                } else {
+                    format!("{count} numbers")
+                };
+                return Some((line, format!("<{tag} {attr}=\"{v}\">: expected {expected}")));
+            }
+        }
+    }
+    None
+}
+
 fn check_finite(v: &[f64], what: &str) -> Result<(), String> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
@@ -269,8 +314,13 @@ impl RobotDescription {
 
     fn parse(text: &str, file: Option<PathBuf>) -> Result<Self, ModelError> {
         let xml = scan_xml(text, &file)?;
-        let robot = urdf_rs::read_from_string(text)
-            .map_err(|e| err(ErrorKind::Xml(e.to_string()), &file, None))?;
+        let robot = urdf_rs::read_from_string(text).map_err(|e| {
+            // urdf-rs says what but not where: find the element ourselves when we can.
+            match locate_bad_attribute(text) {
+                Some((line, what)) => err(ErrorKind::Xml(what), &file, Some(line)),
+                None => err(ErrorKind::Xml(e.to_string()), &file, None),
+            }
+        })?;
         if robot.links.is_empty() {
             return Err(err(ErrorKind::Empty, &file, None));
         }
