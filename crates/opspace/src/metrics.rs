@@ -29,7 +29,7 @@ pub struct Flags {
     /// Some Nv_i = 0.
     pub torque_saturated_at_speed: bool,
     /// E0 has fewer independent columns than joints with N0_i > 0 (they are dependent, or
-    /// nearly: σ² ≤ 32 ε σ_max², below what the Gram route resolves): κ(E0) = ∞.
+    /// nearly: σ² ≤ 32 ε σ_max², see `saturated_singular_values`): κ(E0) = ∞.
     pub e0_rank_deficient: bool,
     /// The same for Ev and Nv: κ(Ev) = ∞.
     pub ev_rank_deficient: bool,
@@ -327,20 +327,103 @@ fn tr_mul_vec<T: Scalar, const M: usize>(
 }
 
 /// Singular values (ascending) of the m×n matrix whose transpose is `at` (n×m).
+///
+/// The Gram route (eigenvalues of BᵀB, B = `at`) gives σ_min to a relative O(ε κ²); past
+/// κ ≈ 32 (and for n ≤ [`JACOBI_MAX_ROWS`]) the values are recomputed by one-sided Jacobi
+/// rotations of B's columns (Hestenes), accurate to O(ε κ) relative, which only such
+/// configurations pay for.
 fn singular_values<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) -> SVector<T, M> {
     let gram: SMatrix<T, M, M> = gram(at);
-    symmetric_eigenvalues(&gram).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() })
+    let sigma =
+        symmetric_eigenvalues(&gram).map(|x| if x > T::zero() { x.sqrt() } else { T::zero() });
+    let n = at.nrows();
+    if n <= JACOBI_MAX_ROWS && sigma[0] * lit(32.0) < sigma[M - 1] {
+        one_sided_jacobi(at)
+    } else {
+        sigma
+    }
+}
+
+/// The largest n for which [`singular_values`] refines by Jacobi (its columns live on the
+/// stack).
+const JACOBI_MAX_ROWS: usize = 16;
+
+/// Singular values (ascending) of the n×m matrix B = `at` (n ≤ [`JACOBI_MAX_ROWS`]) by
+/// one-sided Jacobi: rotate pairs of columns until they are orthogonal to ε (Hestenes;
+/// high relative accuracy, Demmel & Veselić 1992); σᵢ are the column norms.
+fn one_sided_jacobi<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) -> SVector<T, M> {
+    let n = at.nrows();
+    let mut b = [[T::zero(); JACOBI_MAX_ROWS]; M];
+    for (c, col) in b.iter_mut().enumerate() {
+        for (i, x) in col.iter_mut().enumerate().take(n) {
+            *x = at[(i, c)];
+        }
+    }
+    let dot = |x: &[T; JACOBI_MAX_ROWS], y: &[T; JACOBI_MAX_ROWS]| {
+        (0..n).fold(T::zero(), |s, i| s + x[i] * y[i])
+    };
+    // Columns count as orthogonal at |cos| ≤ 4 n ε (rounding alone leaves ~n ε); a column
+    // below ε‖B‖_F is rounding noise, orthogonal to nothing, and is left alone.
+    let tol: T = lit(4.0 * n as f64 * f64::EPSILON);
+    // Squared column norms, updated by each rotation (α' = α − tγ, β' = β + tγ).
+    let mut norm2 = [T::zero(); M];
+    for (c, x) in norm2.iter_mut().enumerate() {
+        *x = dot(&b[c], &b[c]);
+    }
+    let frob2 = norm2.iter().fold(T::zero(), |s, &x| s + x);
+    let negligible = frob2 * lit(f64::EPSILON * f64::EPSILON);
+    for _sweep in 0..30 {
+        let mut rotated = false;
+        for p in 0..M {
+            for q in p + 1..M {
+                let (alpha, beta, gamma) = (norm2[p], norm2[q], dot(&b[p], &b[q]));
+                if gamma == T::zero()
+                    || alpha <= negligible
+                    || beta <= negligible
+                    || gamma.abs() <= tol * (alpha * beta).sqrt()
+                {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (gamma + gamma);
+                let t = zeta.signum() / (zeta.abs() + (T::one() + zeta * zeta).sqrt());
+                let t = if zeta == T::zero() { T::one() } else { t };
+                let c = T::one() / (T::one() + t * t).sqrt();
+                let s = c * t;
+                let (head, tail) = b.split_at_mut(q);
+                for (x, y) in head[p].iter_mut().zip(tail[0].iter_mut()).take(n) {
+                    (*x, *y) = (c * *x - s * *y, s * *x + c * *y);
+                }
+                norm2[p] = alpha - t * gamma;
+                norm2[q] = beta + t * gamma;
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let mut sigma = SVector::<T, M>::from_fn(|c, _| dot(&b[c], &b[c]).sqrt());
+    // Ascending (insertion sort; m ≤ 6).
+    for i in 1..M {
+        let mut j = i;
+        while j > 0 && sigma[j - 1] > sigma[j] {
+            sigma.swap_rows(j - 1, j);
+            j -= 1;
+        }
+    }
+    sigma
 }
 
 /// Singular values (ascending) of W E N for the torque bounds N (E0 or Ev, as `et_n` = (W E N)ᵀ):
 /// a joint with N_i = 0 contributes a zero column, so with k joints left the matrix has rank
 /// ≤ k and its M − k smallest singular values are exactly 0. They are set so, since the Gram
 /// route would return rounding noise of order √ε σ_max (a finite κ of ~1e8 instead of ∞).
-/// So is any σ with σ² ≤ 32 ε σ_max² (σ ≤ 8.4e-8 σ_max): the Gram and its eigenvalues carry an
-/// absolute error of up to ~16 ε σ_max², so such a value cannot be told from 0. That happens
-/// when the active columns are structurally dependent (e.g. the pitch joints of an arm whose
-/// yaw joint is saturated all accelerate the point in one plane): κ then reads ∞, not a
-/// rounding-dependent 1e7..1e8.
+/// So is any σ with σ² ≤ 32 ε σ_max² (σ ≤ 8.4e-8 σ_max): where the Gram route answers (κ ≤ 32
+/// or n > 16) its eigenvalues carry an absolute error of up to ~16 ε σ_max², so such a value
+/// cannot be told from 0, and the same floor keeps the Jacobi route's answer independent of
+/// which route was taken. It is reached when the active columns are structurally dependent
+/// (e.g. the pitch joints of an arm whose yaw joint is saturated all accelerate the point in
+/// one plane): κ then reads ∞, not a rounding-dependent 1e7..1e16.
 fn saturated_singular_values<T: Scalar, const M: usize>(
     et_n: &OMatrix<T, Dyn, Const<M>>,
     bounds: &DVector<T>,

@@ -963,6 +963,51 @@ fn dual_eigenvalues_are_finite_at_a_double_eigenvalue() {
     assert!((w3.iter().map(|x| x.eps).sum::<f64>() - 0.8).abs() < 1e-12);
 }
 
+/// κ(E0) and κ(Ev) against nalgebra's SVD of the same matrices over random configurations of
+/// the 6-D PUMA (κ(E0) up to ~1e4 there): within 64 ε κ relative, as a backward-stable SVD
+/// gives. The Gram route alone was off by O(ε κ²) (1.6e-8 at κ = 1.1e4).
+#[test]
+fn acceleration_condition_numbers_match_an_svd() {
+    let model = load("puma560/puma560.urdf", "link6", &[]);
+    let (lo, hi) = model.limits();
+    let mut x: u64 = 11;
+    let mut checked = 0;
+    let mut worst = 0.0f64;
+    for _ in 0..400 {
+        let q: Vec<f64> = (0..6)
+            .map(|i| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                lo[i] + (hi[i] - lo[i]) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+            })
+            .collect();
+        let m = eval::<6>(&model, &q, &[0.0; 6], &Settings::default());
+        if m.flags.is_singular() || !m.computed.accel {
+            continue;
+        }
+        for (k, et) in [(m.kappa_e0, &m.e0t), (m.kappa_ev, &m.evt)] {
+            if !k.is_finite() || k < 100.0 {
+                continue;
+            }
+            let b = DMatrix::from_fn(et.nrows(), 6, |i, a| et[(i, a)]);
+            let sv = b.singular_values();
+            let exact = sv.max() / sv.min();
+            let rel = (k - exact).abs() / exact / (f64::EPSILON * exact);
+            worst = worst.max(rel);
+            assert!(
+                rel <= 64.0,
+                "q {q:?}: κ {k:e} against {exact:e} ({rel:.1} ε κ)"
+            );
+            checked += 1;
+        }
+    }
+    assert!(
+        checked >= 50,
+        "only {checked} ill-conditioned cases (worst {worst:.2} ε κ)"
+    );
+}
+
 /// `spd_inverse` of Q D Qᵀ (Q from the QR of `v`, D from 1 down to 10^-log_kappa) with rows
 /// and columns ≥ 3 scaled by 10^log_scale, against nalgebra's Cholesky inverse.
 fn spd_inverse_error_within<const M: usize>(
