@@ -791,17 +791,8 @@ fn saturated_joints_make_ev_exactly_rank_deficient() {
 fn structurally_rank_deficient_ev_reads_infinite() {
     let model = artisan();
     let mut yaw_saturated = 0;
-    let mut seed = 3u64;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
     let resolvable = 1.0 / (32.0 * f64::EPSILON).sqrt();
-    for _ in 0..2000 {
-        let u: Vec<f64> = (0..4).map(|_| rnd()).collect();
-        let q = mid_config(&model, &u);
+    for q in random_configs(&model, 2000, 3) {
         let m = eval::<3>(&model, &q, &[0.0; 4], &Settings::default());
         if m.flags.is_singular() {
             continue;
@@ -849,17 +840,7 @@ fn numerically_singular_lambda_is_flagged() {
     };
     for dq in [1e-6, -1e-7, 1e-8, 1e-9, 1e-10, 1e-12] {
         let q = [0.3, 0.4, Q3_STRETCHED + dq];
-        let (mut data, mut m) = (Data::new(&model), Metrics::<f64, 3>::new(&model));
-        evaluate(
-            &model,
-            &mut data,
-            &mut m,
-            &s,
-            &w,
-            &q,
-            &[0.0; 3],
-            Request::cost(&w),
-        );
+        let m = eval_cost::<3>(&model, &q, &s, &w);
         let sane = m.norm_lambda > 0.0 && m.norm_lambda.is_finite() && m.kappa_lambda >= 1.0;
         assert!(
             m.flags.kinematic_singularity || sane,
@@ -883,17 +864,7 @@ fn unresolved_e0_is_flagged_and_a_zero_alpha_ignores_it() {
             alpha: [1.0, alpha2, 1.0],
             w: [0.0, 1.0, 0.0],
         };
-        let (mut data, mut m) = (Data::new(&model), Metrics::<f64, 3>::new(&model));
-        evaluate(
-            &model,
-            &mut data,
-            &mut m,
-            &s,
-            &w,
-            &q,
-            &[0.0; 3],
-            Request::cost(&w),
-        );
+        let m = eval_cost::<3>(&model, &q, &s, &w);
         assert!(
             !m.flags.is_singular() && !m.flags.torque_saturated,
             "{:?}",
@@ -969,19 +940,9 @@ fn dual_eigenvalues_are_finite_at_a_double_eigenvalue() {
 #[test]
 fn acceleration_condition_numbers_match_an_svd() {
     let model = load("puma560/puma560.urdf", "link6", &[]);
-    let (lo, hi) = model.limits();
-    let mut x: u64 = 11;
     let mut checked = 0;
     let mut worst = 0.0f64;
-    for _ in 0..400 {
-        let q: Vec<f64> = (0..6)
-            .map(|i| {
-                x = x
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                lo[i] + (hi[i] - lo[i]) * ((x >> 11) as f64 / (1u64 << 53) as f64)
-            })
-            .collect();
+    for q in random_configs(&model, 400, 11) {
         let m = eval::<6>(&model, &q, &[0.0; 6], &Settings::default());
         if m.flags.is_singular() || !m.computed.accel {
             continue;
@@ -1037,4 +998,42 @@ fn spd_inverse_error_within<const M: usize>(
     );
     prop_assert_eq!(inv, inv.transpose());
     Ok(())
+}
+
+/// `count` configurations spread over the joint box (xorshift from `seed`, deterministic).
+fn random_configs(model: &Model, count: usize, mut seed: u64) -> Vec<Vec<f64>> {
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..count)
+        .map(|_| {
+            let u: Vec<f64> = (0..model.nq()).map(|_| rnd()).collect();
+            mid_config(model, &u)
+        })
+        .collect()
+}
+
+/// The cost request of `weights` at rest (its own weights, not the default ones).
+fn eval_cost<const M: usize>(
+    model: &Model,
+    q: &[f64],
+    settings: &Settings,
+    weights: &CostWeights,
+) -> Metrics<f64, M> {
+    let (mut data, mut m) = (Data::new(model), Metrics::<f64, M>::new(model));
+    let qd = vec![0.0; model.nq()];
+    evaluate(
+        model,
+        &mut data,
+        &mut m,
+        settings,
+        weights,
+        q,
+        &qd,
+        Request::cost(weights),
+    );
+    m
 }
