@@ -438,14 +438,27 @@ fn saturated_singular_values<T: Scalar, const M: usize>(
         let mut sigma = SVector::<T, M>::zeros();
         match (cols.next(), cols.next()) {
             (Some(c0), Some(c1)) => {
-                let two = symmetric_eigenvalues(&nalgebra::Matrix2::new(
-                    c0.dot(&c0),
-                    c0.dot(&c1),
-                    c0.dot(&c1),
-                    c1.dot(&c1),
-                ));
-                sigma[M - 2] = two[0].max(T::zero()).sqrt();
-                sigma[M - 1] = two[1].max(T::zero()).sqrt();
+                let (alpha, beta, gamma) = (c0.dot(&c0), c1.dot(&c1), c0.dot(&c1));
+                let two = symmetric_eigenvalues(&nalgebra::Matrix2::new(alpha, gamma, gamma, beta));
+                let (lo, hi) = if two[0] * lit(1024.0) < two[1] && gamma != T::zero() {
+                    // κ > 32: one Jacobi rotation makes the two columns orthogonal, and
+                    // their norms are the singular values to O(ε κ) (the Gram: O(ε κ²)).
+                    let zeta = (beta - alpha) / (gamma + gamma);
+                    let t = zeta.signum() / (zeta.abs() + (T::one() + zeta * zeta).sqrt());
+                    let t = if zeta == T::zero() { T::one() } else { t };
+                    let c = T::one() / (T::one() + t * t).sqrt();
+                    let s = c * t;
+                    let (a, b) = ((c0 * c - c1 * s).norm(), (c0 * s + c1 * c).norm());
+                    if a < b {
+                        (a, b)
+                    } else {
+                        (b, a)
+                    }
+                } else {
+                    (two[0].max(T::zero()).sqrt(), two[1].max(T::zero()).sqrt())
+                };
+                sigma[M - 2] = lo;
+                sigma[M - 1] = hi;
             }
             (Some(c0), None) => sigma[M - 1] = c0.norm(),
             _ => {}

@@ -934,39 +934,51 @@ fn dual_eigenvalues_are_finite_at_a_double_eigenvalue() {
     assert!((w3.iter().map(|x| x.eps).sum::<f64>() - 0.8).abs() < 1e-12);
 }
 
-/// κ(E0) and κ(Ev) against nalgebra's SVD of the same matrices over random configurations of
-/// the 6-D PUMA (κ(E0) up to ~1e4 there): within 64 ε κ relative, as a backward-stable SVD
-/// gives. The Gram route alone was off by O(ε κ²) (1.6e-8 at κ = 1.1e4).
+/// σ(E0) and σ(Ev) against nalgebra's SVD of the same matrices over random configurations of
+/// the 6-D PUMA (κ(E0) up to ~1e4 there) and of the ARTISAN-like arm (where many configurations
+/// have only two joints with torque left at speed, the two-column path): every nonzero σᵢ within
+/// 64 ε σ_max of the SVD's, i.e. κ to 64 ε κ, as a backward-stable SVD gives. The Gram route
+/// alone was off by O(ε κ²) (1.6e-8 relative at κ = 1.1e4).
 #[test]
-fn acceleration_condition_numbers_match_an_svd() {
-    let model = load("puma560/puma560.urdf", "link6", &[]);
+fn acceleration_singular_values_match_an_svd() {
+    let puma = load("puma560/puma560.urdf", "link6", &[]);
+    assert!(singular_values_match_an_svd::<6>(&puma, 400, 11) >= 50);
+    assert!(singular_values_match_an_svd::<3>(&artisan(), 2000, 5) >= 50);
+}
+
+/// How many matrices with κ ≥ 100 over their nonzero σ [`acceleration_singular_values_match_an_svd`] checked.
+fn singular_values_match_an_svd<const M: usize>(model: &Model, count: usize, seed: u64) -> usize {
     let mut checked = 0;
-    let mut worst = 0.0f64;
-    for q in random_configs(&model, 400, 11) {
-        let m = eval::<6>(&model, &q, &[0.0; 6], &Settings::default());
-        if m.flags.is_singular() || !m.computed.accel {
+    for q in random_configs(model, count, seed) {
+        let m = eval::<M>(model, &q, &vec![0.0; model.nq()], &Settings::default());
+        if m.flags.is_singular() || !m.computed.accel || !m.computed.velocity {
             continue;
         }
-        for (k, et) in [(m.kappa_e0, &m.e0t), (m.kappa_ev, &m.evt)] {
-            if !k.is_finite() || k < 100.0 {
+        for (sigma, et) in [(&m.sigma_e0, &m.e0t), (&m.sigma_ev, &m.evt)] {
+            let b = DMatrix::from_fn(et.nrows(), M, |i, a| et[(i, a)]);
+            let mut sv: Vec<f64> = b.singular_values().iter().copied().collect();
+            sv.sort_by(f64::total_cmp);
+            let top = sv[M - 1];
+            // The SVD's rounding-level values are the structural zeros σ sets exactly.
+            let Some(first) = sv.iter().position(|&x| x > 1e-12 * top) else {
+                continue; // every joint saturated: a zero matrix
+            };
+            if top / sv[first] < 100.0 {
                 continue;
             }
-            let b = DMatrix::from_fn(et.nrows(), 6, |i, a| et[(i, a)]);
-            let sv = b.singular_values();
-            let exact = sv.max() / sv.min();
-            let rel = (k - exact).abs() / exact / (f64::EPSILON * exact);
-            worst = worst.max(rel);
-            assert!(
-                rel <= 64.0,
-                "q {q:?}: κ {k:e} against {exact:e} ({rel:.1} ε κ)"
-            );
+            for i in 0..M {
+                let want = if i < first { 0.0 } else { sv[i] };
+                let err = (sigma[i] - want).abs() / (f64::EPSILON * top);
+                assert!(
+                    err <= 64.0,
+                    "q {q:?}: σ{i} {} against {want:e} ({err:.1} ε σ_max)",
+                    sigma[i]
+                );
+            }
             checked += 1;
         }
     }
-    assert!(
-        checked >= 50,
-        "only {checked} ill-conditioned cases (worst {worst:.2} ε κ)"
-    );
+    checked
 }
 
 /// `spd_inverse` of Q D Qᵀ (Q from the QR of `v`, D from 1 down to 10^-log_kappa) with rows
