@@ -569,6 +569,10 @@ fn bad_options_exit_2_without_panicking() {
             &["--alpha", ">= 0"],
         ),
         (
+            format!("{m} --q {PUMA_Q0} --qd 1e200,1e200,1e200,1e200,1e200,1e200"),
+            &["configuration 0", "b not finite"],
+        ),
+        (
             format!("{m} --q {PUMA_Q0} --all --singular-ratio 0"),
             &["singular ratio", "1e-7"],
         ),

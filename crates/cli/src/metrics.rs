@@ -164,6 +164,15 @@ fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 /// A finite number, or null (a non-finite value is always explained by `"singular"`).
+/// Whether a JSON value built from numbers holds no null (serde_json writes ±∞ and NaN as null).
+fn finite_json(v: &Value) -> bool {
+    match v {
+        Value::Null => false,
+        Value::Array(a) => a.iter().all(finite_json),
+        _ => true,
+    }
+}
+
 fn num(x: f64) -> Value {
     if x.is_finite() {
         json!(x)
@@ -400,10 +409,23 @@ pub fn run(args: &MetricsArgs) -> Result<()> {
     let (settings, weights) = args.metric.settings([p[0], p[1], p[2]])?;
     let mut m3 = Metrics::<f64, 3>::new(&model);
     let mut m6 = Metrics::<f64, 6>::new(&model);
-    let entries: Vec<Value> = configs
+    let entries = configs
         .iter()
-        .map(|(q, qd)| {
+        .enumerate()
+        .map(|(k, (q, qd))| {
             let mut e = dynamics_entry(&model, &mut data, q, qd, &point, task.dim());
+            // JSON has no infinity: a quantity that overflows at an absurd q̇ would print as a
+            // null nothing explains.
+            let overflowed: Vec<&str> = ["position", "J", "Jdot_qd", "A", "g", "b"]
+                .into_iter()
+                .filter(|key| !finite_json(&e[*key]))
+                .collect();
+            if !overflowed.is_empty() {
+                return bad_input(format!(
+                    "configuration {k}: {} not finite (q̇ or q too large to represent?)",
+                    overflowed.join(", ")
+                ));
+            }
             if all {
                 match task {
                     Task::Position => opspace_entry(
@@ -424,9 +446,9 @@ pub fn run(args: &MetricsArgs) -> Result<()> {
                     ),
                 }
             }
-            Value::Object(e)
+            Ok(Value::Object(e))
         })
-        .collect();
+        .collect::<Result<Vec<Value>>>()?;
     let out = json!({
         "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
         "configs": entries,
