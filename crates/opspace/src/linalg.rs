@@ -35,11 +35,7 @@ pub fn symmetric_eigen<T: Scalar, const M: usize>(
                 if apq == T::zero() {
                     continue;
                 }
-                let theta = (a[(q, q)] - a[(p, p)]) / (apq + apq);
-                let t = theta.signum() / (theta.abs() + (theta * theta + T::one()).sqrt());
-                let t = if theta == T::zero() { T::one() } else { t };
-                let c = T::one() / (t * t + T::one()).sqrt();
-                let s = t * c;
+                let (c, s, _) = jacobi_rotation(a[(p, p)], a[(q, q)], apq);
                 for k in 0..M {
                     let akp = a[(k, p)];
                     let akq = a[(k, q)];
@@ -86,15 +82,7 @@ pub fn symmetric_eigen<T: Scalar, const M: usize>(
 pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> SVector<T, M> {
     let mut w = SVector::<T, M>::zeros();
     if M == 2 {
-        let (p, q, r) = (a[(0, 0)], a[(1, 1)], a[(1, 0)]);
-        let mean = (p + q) * lit(0.5);
-        let h = (p - q) * lit(0.5);
-        // √(h² + r²), with a zero dual part at an exact double eigenvalue (where the derivative
-        // of the square root is 0·∞ for dual numbers).
-        let d2 = h * h + r * r;
-        let d = if d2 > T::zero() { d2.sqrt() } else { T::zero() };
-        w[0] = mean - d;
-        w[1] = mean + d;
+        (w[0], w[1]) = eigenvalues2(a[(0, 0)], a[(1, 1)], a[(1, 0)]);
         return w;
     }
     if M != 3 {
@@ -220,14 +208,33 @@ fn deflated_pair<T: Scalar>(rows: &[[T; 3]; 3], b: [[T; 3]; 3]) -> Option<(T, T)
     };
     let dot = |x: &[T; 3], y: &[T; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
     let (bu, bw) = (bx(&u), bx(&w));
-    let (p, q, r) = (dot(&u, &bu), dot(&w, &bw), dot(&u, &bw));
+    Some(eigenvalues2(dot(&u, &bu), dot(&w, &bw), dot(&u, &bw)))
+}
+
+/// The eigenvalues (lo ≤ hi) of the symmetric 2×2 [p r; r q]: (p + q)/2 ∓ √(((p − q)/2)² + r²),
+/// the square root with a zero dual part at an exact double eigenvalue (where its derivative is
+/// 0·∞ for dual numbers).
+#[inline]
+pub(crate) fn eigenvalues2<T: Scalar>(p: T, q: T, r: T) -> (T, T) {
     let mean = (p + q) * lit(0.5);
     let h = (p - q) * lit(0.5);
-    // √(h² + r²), with a zero dual part at an exact double eigenvalue (where the derivative
-    // of the square root is 0·∞ for dual numbers).
     let d2 = h * h + r * r;
     let d = if d2 > T::zero() { d2.sqrt() } else { T::zero() };
-    Some((mean - d, mean + d))
+    (mean - d, mean + d)
+}
+
+/// (c, s, t) of the Jacobi rotation that zeroes γ in the symmetric 2×2 [α γ; γ β] (γ ≠ 0): with
+/// ζ = (β − α)/(2γ), t = tan θ = sgn ζ / (|ζ| + √(1 + ζ²)) (the smaller angle; t = 1 at ζ = 0),
+/// c = 1/√(1 + t²), s = c t. Applied to columns x, y: x ← c x − s y, y ← s x + c y, which
+/// turns α, β into α − t γ, β + t γ. Two-sided (eigenvalues) and one-sided (singular values)
+/// Jacobi share it.
+#[inline]
+pub(crate) fn jacobi_rotation<T: Scalar>(alpha: T, beta: T, gamma: T) -> (T, T, T) {
+    let zeta = (beta - alpha) / (gamma + gamma);
+    let t = zeta.signum() / (zeta.abs() + (zeta * zeta + T::one()).sqrt());
+    let t = if zeta == T::zero() { T::one() } else { t };
+    let c = T::one() / (t * t + T::one()).sqrt();
+    (c, t * c, t)
 }
 
 /// Eigenvalues (ascending) of a symmetric m×m matrix by Householder reduction to tridiagonal

@@ -1,8 +1,8 @@
 //! The per-configuration operational-space metrics (SPEC §2-§4) into a reusable buffer.
 
 use crate::linalg::{
-    certainly_well_conditioned, det, null_vector, spd_inverse_into, symmetric_eigen,
-    symmetric_eigenvalues,
+    certainly_well_conditioned, det, eigenvalues2, jacobi_rotation, null_vector, spd_inverse_into,
+    symmetric_eigen, symmetric_eigenvalues,
 };
 use crate::settings::{CostWeights, GravityBound, Norm, Request, Settings};
 use artisan_dynamics::{
@@ -385,11 +385,7 @@ fn one_sided_jacobi<T: Scalar, const M: usize>(at: &OMatrix<T, Dyn, Const<M>>) -
                     continue;
                 }
                 rotated = true;
-                let zeta = (beta - alpha) / (gamma + gamma);
-                let t = zeta.signum() / (zeta.abs() + (T::one() + zeta * zeta).sqrt());
-                let t = if zeta == T::zero() { T::one() } else { t };
-                let c = T::one() / (T::one() + t * t).sqrt();
-                let s = c * t;
+                let (c, s, t) = jacobi_rotation(alpha, beta, gamma);
                 let (head, tail) = b.split_at_mut(q);
                 for (x, y) in head[p].iter_mut().zip(tail[0].iter_mut()).take(n) {
                     (*x, *y) = (c * *x - s * *y, s * *x + c * *y);
@@ -439,15 +435,11 @@ fn saturated_singular_values<T: Scalar, const M: usize>(
         match (cols.next(), cols.next()) {
             (Some(c0), Some(c1)) => {
                 let (alpha, beta, gamma) = (c0.dot(&c0), c1.dot(&c1), c0.dot(&c1));
-                let two = symmetric_eigenvalues(&nalgebra::Matrix2::new(alpha, gamma, gamma, beta));
-                let (lo, hi) = if two[0] * lit(1024.0) < two[1] && gamma != T::zero() {
+                let two = eigenvalues2(alpha, beta, gamma);
+                let (lo, hi) = if two.0 * lit(1024.0) < two.1 && gamma != T::zero() {
                     // κ > 32: one Jacobi rotation makes the two columns orthogonal, and
                     // their norms are the singular values to O(ε κ) (the Gram: O(ε κ²)).
-                    let zeta = (beta - alpha) / (gamma + gamma);
-                    let t = zeta.signum() / (zeta.abs() + (T::one() + zeta * zeta).sqrt());
-                    let t = if zeta == T::zero() { T::one() } else { t };
-                    let c = T::one() / (T::one() + t * t).sqrt();
-                    let s = c * t;
+                    let (c, s, _) = jacobi_rotation(alpha, beta, gamma);
                     let (a, b) = ((c0 * c - c1 * s).norm(), (c0 * s + c1 * c).norm());
                     if a < b {
                         (a, b)
@@ -455,7 +447,7 @@ fn saturated_singular_values<T: Scalar, const M: usize>(
                         (b, a)
                     }
                 } else {
-                    (two[0].max(T::zero()).sqrt(), two[1].max(T::zero()).sqrt())
+                    (two.0.max(T::zero()).sqrt(), two.1.max(T::zero()).sqrt())
                 };
                 sigma[M - 2] = lo;
                 sigma[M - 1] = hi;
