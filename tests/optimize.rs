@@ -410,6 +410,10 @@ fn compare_prints_ratios_and_writes_a_report() {
         "robots/artisan4/artisan4.urdf:tip=wrist:name=ARTISAN",
         "--samples",
         "256",
+        "--grid",
+        "7",
+        "--min-radius",
+        "0.25",
         "--report",
         rep.to_str().unwrap(),
     ]);
@@ -418,6 +422,21 @@ fn compare_prints_ratios_and_writes_a_report() {
         out.contains("/PUMA") && out.contains("mean effective inertia"),
         "{out}"
     );
+    // (b): the rows over common positions, best / mean / worst, each with its ratio.
+    let common = out
+        .lines()
+        .find(|l| l.starts_with("(b) "))
+        .unwrap_or_else(|| panic!("no (b) table in {out}"));
+    let n: usize = common.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert!(n > 0 && n < 49, "{common}");
+    for pick in ["(best)", "(mean)", "(worst)"] {
+        let row = out
+            .lines()
+            .find(|l| l.starts_with("kappa_E0, mean") && l.contains(pick))
+            .unwrap_or_else(|| panic!("no {pick} row in {out}"));
+        let ratio: f64 = row.split_whitespace().last().unwrap().parse().unwrap();
+        assert!(ratio.is_finite() && ratio > 0.0, "{row}");
+    }
     let html = std::fs::read_to_string(rep.join("report.html")).unwrap();
     assert!(!html.to_lowercase().contains("<script"));
     assert!(

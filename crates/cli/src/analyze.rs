@@ -75,8 +75,8 @@ pub struct AnalyzeArgs {
     /// Weight w(q) = 1 instead of the SPEC's joint-limit and singularity relaxation.
     #[arg(long)]
     pub uniform_weight: bool,
-    /// Keep the operational point at least this far (m) from the first joint's origin
-    /// (task-space factor of the weight, blended over 5 cm).
+    /// Keep the operational point at least this far (m) from the shoulder, the origin of the
+    /// second joint's frame at q = 0 (task-space factor of the weight, blended over 5 cm).
     #[arg(long, value_name = "METRES")]
     pub min_radius: Option<f64>,
     /// Write the full result as JSON to this file.
@@ -226,15 +226,11 @@ fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
         Weight::default()
     };
     let region = match args.min_radius {
-        Some(r) if (0.0..=1e6).contains(&r) => {
-            let j = &model.joints()[0];
-            let c = j.origin_translation;
-            Some(TaskRegion {
-                centre: [c.x, c.y, c.z],
-                min_radius: r,
-                blend: 0.05,
-            })
-        }
+        Some(r) if (0.0..=1e6).contains(&r) => Some(TaskRegion {
+            centre: crate::positions::shoulder(model),
+            min_radius: r,
+            blend: 0.05,
+        }),
         Some(r) => return bad_input(format!("--min-radius {r} must be a distance in [0, 1e6] m")),
         None => None,
     };

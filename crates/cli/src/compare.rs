@@ -1,4 +1,5 @@
-//! `artisan-design compare`: designs side by side over their own joint workspaces (SPEC §7 (a)).
+//! `artisan-design compare`: designs side by side over their own joint workspaces (SPEC §7 (a))
+//! and over common wrist positions (SPEC §7 (b), [`crate::positions`]).
 
 use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
 use crate::robot::{bad_input, input_error, InputError};
@@ -27,6 +28,9 @@ pub struct CompareArgs {
     /// Keep the operational point this far from the shoulder, m (every design).
     #[arg(long, value_name = "METRES")]
     pub min_radius: Option<f64>,
+    /// Grid points per side of the comparison over common positions (SPEC §7 (b)); 0 skips it.
+    #[arg(long, value_name = "N", default_value_t = 21)]
+    pub grid: usize,
     /// Also write report.html, report.md and figures into this folder.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
@@ -313,6 +317,25 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let (models, stats) = compare_specs(&specs, args.samples, args.seed, args.min_radius)?;
     let names: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     outln!("{}", comparison_table(&names, &stats));
+    if args.grid > 0 {
+        use crate::positions::{
+            common_positions, position_rows, position_statement, position_table, PositionOptions,
+        };
+        let designs: Vec<_> = specs
+            .iter()
+            .zip(&models)
+            .map(|(s, m)| (m, Settings::default().with_point(s.point)))
+            .collect();
+        let options = PositionOptions {
+            n: args.grid,
+            min_radius: args.min_radius,
+            ..PositionOptions::default()
+        };
+        let common = common_positions(&designs, &options).map_err(input_error)?;
+        let rows = position_rows(&common);
+        outln!("{}:", position_statement(&common, &options));
+        outln!("{}", position_table(&names, &common, &rows));
+    }
     if let Some(dir) = &args.report {
         write_compare_report(dir, &specs, &models, &stats, args.min_radius)?;
         eprintln!("report written to {}", dir.join("report.html").display());

@@ -45,14 +45,10 @@ pub fn design_stats(case: &DesignCase, weights: CostWeights, n: u64, seed: u64) 
         domain = d;
     }
     let mut f = RobotIntegrand::<3>::new(model, case.settings.clone(), weights);
-    f.region = case.min_radius.map(|r| {
-        let shoulder = model.joints().get(1).unwrap_or(&model.joints()[0]);
-        let c = shoulder.origin_translation;
-        TaskRegion {
-            centre: [c.x, c.y, c.z],
-            min_radius: r,
-            blend: 0.05,
-        }
+    f.region = case.min_radius.map(|r| TaskRegion {
+        centre: crate::positions::shoulder(model),
+        min_radius: r,
+        blend: 0.05,
     });
     let opts = Options {
         replicates: 4,

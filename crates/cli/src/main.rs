@@ -24,6 +24,7 @@ mod merge;
 mod metrics;
 mod optimize;
 mod output;
+mod positions;
 mod robot;
 
 use clap::{Parser, Subcommand};

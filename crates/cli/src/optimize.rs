@@ -109,6 +109,10 @@ struct OptimizeReport<'a> {
     infinite_share_after: [f64; 3],
     /// The comparison with the baselines (SPEC §7 (a)), one row per design.
     comparison: Vec<crate::compare::ComparisonRow>,
+    /// The comparison over common positions (SPEC §7 (b)), values in the order of
+    /// `comparison`'s designs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    positions: Option<PositionComparison>,
     /// The sweep point this run is (with `--sweep-index`).
     #[serde(skip_serializing_if = "Option::is_none")]
     sweep: Option<SweepPoint>,
@@ -299,14 +303,17 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
             cost_terms_after: ta,
             infinite_share_after: inf,
             comparison: Vec::new(),
+            positions: None,
             sweep: sweep.clone(),
         };
         let mut summary = summary(&design, &report);
         let mut report = report;
         if design.task == artisan_study::TaskKind::Position {
-            let (text, rows) = compare_and_report(&design, &result, &report_ev, weights, &out)?;
+            let (text, rows, positions) =
+                compare_and_report(&design, &result, &report_ev, weights, &out)?;
             summary.push_str(&text);
             report.comparison = rows;
+            report.positions = Some(positions);
         }
         let json = serde_json::to_string_pretty(&report)? + "\n";
         write_atomic(&out.join("robot.urdf"), design.urdf(&result.end).as_bytes())?;
@@ -420,6 +427,15 @@ fn summary(design: &Design, r: &OptimizeReport) -> String {
     s
 }
 
+/// The comparison over common positions (SPEC §7 (b)) as `result.json` stores it.
+#[derive(Debug, Serialize)]
+struct PositionComparison {
+    /// What was compared, in words.
+    statement: String,
+    /// The rows, one value per design.
+    rows: Vec<crate::positions::PositionRow>,
+}
+
 /// Sobol points per replicate (4 replicates, the optimizer's seed + 1) of the comparison and
 /// the report: a fresh set larger than the optimizer's.
 const COMPARISON_SAMPLES: u64 = 16384;
@@ -435,9 +451,16 @@ fn compare_and_report(
     ev: &Evaluator,
     weights: CostWeights,
     out: &Path,
-) -> Result<(String, Vec<crate::compare::ComparisonRow>)> {
+) -> Result<(
+    String,
+    Vec<crate::compare::ComparisonRow>,
+    PositionComparison,
+)> {
     use crate::compare::{comparison_rows, comparison_table, spec_model, DesignSpec};
     use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
+    use crate::positions::{
+        common_positions, position_rows, position_statement, position_table, PositionOptions,
+    };
     use artisan_report::{optimization_figure, OptimizationHistory, StepHistory};
     let dir = design
         .path
@@ -497,6 +520,26 @@ fn compare_and_report(
         "\ncomparison over each design's own joint workspace ({n} Sobol points × 4 replicates, seed {seed}; SPEC §7 (a)):\n{}",
         comparison_table(&names, &stats)
     );
+    let limited: Vec<artisan_dynamics::Model> = designs
+        .iter()
+        .map(|(_, m, _, r)| crate::positions::with_ranges(m, r.as_deref()))
+        .collect();
+    let pos_designs: Vec<_> = limited
+        .iter()
+        .zip(&cases)
+        .map(|(m, c)| (m, c.settings.clone()))
+        .collect();
+    let pos_options = PositionOptions {
+        min_radius: design.file.workspace.min_radius,
+        ..PositionOptions::default()
+    };
+    let common = common_positions(&pos_designs, &pos_options).map_err(crate::robot::input_error)?;
+    let pos_rows = position_rows(&common);
+    let statement = position_statement(&common, &pos_options);
+    text.push_str(&format!(
+        "\ncomparison over common wrist positions (SPEC §7 (b)): {statement}:\n{}",
+        position_table(&names, &common, &pos_rows)
+    ));
     if !design.actuators.is_empty() {
         let mut s_names = vec![names[0].clone()];
         let mut s_stats = vec![stats[0].clone()];
@@ -613,7 +656,14 @@ fn compare_and_report(
         parameters,
         settings,
     )?;
-    Ok((text, rows))
+    Ok((
+        text,
+        rows,
+        PositionComparison {
+            statement,
+            rows: pos_rows,
+        },
+    ))
 }
 
 #[cfg(test)]
