@@ -5,8 +5,8 @@ use crate::robot::InputError;
 use anyhow::Result;
 use artisan_opspace::CostWeights;
 use artisan_study::{
-    calibrate, run_study, Calibration, Checkpoint, Design, Evaluator, IterationRow, StudyResult,
-    METRICS,
+    calibrate, run_study, Calibration, Checkpoint, CostForm, Design, Evaluator, IterationRow,
+    StudyResult, METRICS,
 };
 use clap::Args;
 use serde::Serialize;
@@ -42,6 +42,12 @@ pub struct OptimizeArgs {
     /// Divisions D of the weight sweep.
     #[arg(long, value_name = "D", default_value_t = 4, requires = "sweep_index")]
     pub sweep_divisions: usize,
+    /// The form of the cost, over the design file's `cost.form`: `joint` (the weighted mean
+    /// over the joint workspace) or `task` (over a grid of wrist positions, the best
+    /// configuration of each). When it differs from the file's, the default output folder is
+    /// `reports/<design name>-<form>/`.
+    #[arg(long, value_name = "FORM", value_parser = ["joint", "task"], conflicts_with = "resume")]
+    pub cost_form: Option<String>,
 }
 
 /// The K-th composition of `d` into `m` parts, lexicographic (the first part largest first).
@@ -99,6 +105,8 @@ struct RobotInfo {
 #[derive(Debug, Serialize)]
 struct OptimizeReport<'a> {
     design_file: String,
+    /// The form of the cost minimized (`joint` or `task`).
+    cost_form: CostForm,
     robot: RobotInfo,
     command: String,
     study: &'a StudyResult,
@@ -139,6 +147,17 @@ struct Resumable {
     design_file: PathBuf,
     calibration: Calibration,
     checkpoint: Checkpoint,
+    /// The `--cost-form` of the interrupted run.
+    #[serde(default)]
+    cost_form: Option<CostForm>,
+}
+
+/// The design-file spelling of a cost form.
+fn form_name(f: CostForm) -> &'static str {
+    match f {
+        CostForm::Joint => "joint",
+        CostForm::Task => "task",
+    }
 }
 
 /// Runs `optimize`; `Ok(Some(true))` converged, `Ok(Some(false))` did not, `Ok(None)`
@@ -161,18 +180,37 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
         (None, Some(d)) => d.clone(),
         (None, None) => return Err(InputError("give a design file or --resume DIR".into()).into()),
     };
-    let design = Design::from_file(&design_file).map_err(|e| {
+    let mut design = Design::from_file(&design_file).map_err(|e| {
         if e.is_input() {
             anyhow::Error::new(InputError(e.to_string()))
         } else {
             anyhow::anyhow!("{e}")
         }
     })?;
+    let form_override = match (&resumed, args.cost_form.as_deref()) {
+        (Some(r), _) => r.cost_form,
+        (None, Some("task")) => Some(CostForm::Task),
+        (None, Some(_)) => Some(CostForm::Joint),
+        (None, None) => None,
+    };
+    let mut default_name = design.file.name.clone();
+    if let Some(f) = form_override.filter(|&f| f != design.file.cost.form) {
+        if f == CostForm::Task && design.task != artisan_study::TaskKind::Position {
+            return Err(InputError(format!(
+                "--cost-form task: {} has a {:?} task; the task form needs a position task",
+                design_file.display(),
+                design.task
+            ))
+            .into());
+        }
+        design.file.cost.form = f;
+        default_name = format!("{default_name}-{}", form_name(f));
+    }
     let mut out = args
         .resume
         .clone()
         .or_else(|| args.out.clone())
-        .unwrap_or_else(|| Path::new("reports").join(&design.file.name));
+        .unwrap_or_else(|| Path::new("reports").join(&default_name));
     if let Some(k) = args.sweep_index {
         out = out.join(format!("sweep-{k}"));
     }
@@ -239,6 +277,13 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
                 format!(" ({} off: not finite at the start)", cal.off.join(", "))
             }
         );
+        if design.file.cost.form == CostForm::Task {
+            let c = &design.file.cost;
+            eprintln!(
+                "cost: task form, the best of up to {} configurations at each position of a {}x{} grid in the arm plane (SPEC §4)",
+                c.task_configurations, c.task_grid, c.task_grid
+            );
+        }
         let quiet = args.quiet;
         let mut progress = |step: usize, name: &str, r: &IterationRow| {
             if !quiet {
@@ -268,6 +313,7 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
                     design_file: design_file.clone(),
                     calibration: cal.clone(),
                     checkpoint: c,
+                    cost_form: form_override,
                 };
                 write_atomic(&checkpoint_path, (serde_json::to_string(&r)? + "\n").as_bytes())?;
                 eprintln!(
@@ -290,6 +336,7 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
         let (after, ta, inf) = stats(&report_ev, &result.end);
         let report = OptimizeReport {
             design_file: design_file.display().to_string(),
+            cost_form: design.file.cost.form,
             robot: RobotInfo {
                 tip: design.file.robot.tip.clone(),
                 point: design.file.robot.point,

@@ -101,19 +101,22 @@ pub struct Evaluator<'a> {
     /// The fixed points.
     pub points: PointSet,
     /// η-independent joint-limit factor of w(q) per point.
-    limit_factor: Vec<f64>,
+    pub(crate) limit_factor: Vec<f64>,
     /// Metric settings.
     pub settings: Settings,
     /// α and w of the cost (fixed for the study, SPEC §6).
     pub weights: CostWeights,
     /// Metrics the study needs.
-    needed: Vec<bool>,
-    request: Request,
-    band: Option<(f64, f64)>,
+    pub(crate) needed: Vec<bool>,
+    pub(crate) request: Request,
+    pub(crate) band: Option<(f64, f64)>,
     /// Scale s_i and shift c_i of the log-sum-exp smooth maximum of |g_i|.
-    lse: Vec<(f64, f64)>,
+    pub(crate) lse: Vec<(f64, f64)>,
     /// Which joints were integrated out (vertical first joint).
     pub dropped_first: bool,
+    /// The positions and configurations of the task form of the cost, when the design asks
+    /// for it.
+    pub(crate) task: Option<crate::taskform::TaskSamples>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -190,12 +193,31 @@ impl<'a> Evaluator<'a> {
             band,
             lse: vec![(1.0, 0.0); design.nq()],
             dropped_first,
+            task: None,
         };
         // The smooth maximum's shift and scale from the start design: c_i = max |g_i|,
         // s_i = 0.003 c_i (overestimates the maximum by at most s_i ln N).
         let g = ev.gravity_maxima(&design.start());
         ev.lse = g.iter().map(|&c| (0.003 * c.max(1e-9), c)).collect();
+        if design.file.cost.form == crate::CostForm::Task {
+            ev.task = Some(crate::taskform::TaskSamples::new(&ev)?);
+        }
         Ok(ev)
+    }
+
+    /// The evaluator of `design` with its cost in the joint form whatever the design file
+    /// says (the calibration of α and w, SPEC §4, is always over the joint workspace).
+    pub fn joint_form(mut self) -> Self {
+        self.task = None;
+        self
+    }
+
+    /// The number of positions and of configurations of the task form (SPEC §4
+    /// "Redundancy"); `None` for the joint form.
+    pub fn task_form_size(&self) -> Option<(usize, usize)> {
+        self.task
+            .as_ref()
+            .map(|t| (t.positions(), t.configurations(self.design.nq())))
     }
 
     /// The same evaluator computing every metric of [`METRICS`] (for reports).
@@ -232,9 +254,19 @@ impl<'a> Evaluator<'a> {
         self.points.len()
     }
 
-    /// Workspace means at design η in scalar T.
+    /// Workspace means at design η in scalar T (the task form picks each position's
+    /// configuration by the whole cost).
     pub fn workspace<T: Lane>(&self, eta: &[T]) -> WorkspaceValues<T> {
+        self.workspace_for(eta, [true; 3])
+    }
+
+    /// Workspace means at design η in scalar T; the task form picks each position's
+    /// configuration by the cost terms `terms` (those with a non-zero weight).
+    pub fn workspace_for<T: Lane>(&self, eta: &[T], terms: [bool; 3]) -> WorkspaceValues<T> {
         let model = self.design.model(eta);
+        if let Some(task) = &self.task {
+            return self.task_workspace(task, &model, terms);
+        }
         match self.design.task {
             TaskKind::Position => self.workspace_m::<T, 3>(&model, [0, 1, 2]),
             TaskKind::Pose => self.workspace_m::<T, 6>(&model, [0, 1, 2, 3, 4, 5]),
@@ -331,6 +363,12 @@ impl<'a> Evaluator<'a> {
         for a in &acc {
             total.merge(a);
         }
+        self.reduce(&total, n)
+    }
+
+    /// The workspace values from the sums over every sample.
+    pub(crate) fn reduce<T: Lane>(&self, total: &Acc<T>, n: usize) -> WorkspaceValues<T> {
+        let nm = METRICS.len();
         let mean = |i: usize| -> T {
             if total.sw[i] > T::zero() {
                 total.swx[i] / total.sw[i]
@@ -391,7 +429,7 @@ impl<'a> Evaluator<'a> {
 
     /// Objective of a step (its cost terms) and every constraint at η.
     pub fn values<T: Lane>(&self, eta: &[T], terms: [bool; 3], uniformity: bool) -> Values<T> {
-        let ws = self.workspace(eta);
+        let ws = self.workspace_for(eta, terms);
         let mut cost = T::zero();
         for ((&on, &t), &w) in terms.iter().zip(&ws.terms).zip(&self.weights.w) {
             if on && w != 0.0 {
@@ -499,7 +537,7 @@ impl<'a> Evaluator<'a> {
 }
 
 /// s((x − lo)/(hi − lo)) in T.
-fn smooth<T: Scalar>(x: T, lo: f64, hi: f64) -> T {
+pub(crate) fn smooth<T: Scalar>(x: T, lo: f64, hi: f64) -> T {
     let t = (x - lit(lo)) / lit(hi - lo);
     if t <= T::zero() {
         T::zero()
@@ -510,7 +548,7 @@ fn smooth<T: Scalar>(x: T, lo: f64, hi: f64) -> T {
     }
 }
 
-fn scalar_re<T: Scalar>(x: T) -> f64 {
+pub(crate) fn scalar_re<T: Scalar>(x: T) -> f64 {
     // The real part of a scalar: f64 and dual numbers both order by it.
     x.to_subset().unwrap_or(f64::NAN)
 }
@@ -538,17 +576,17 @@ fn re_values(v: &Values<DualSVec64<LANES>>) -> Values<f64> {
 
 /// Per-chunk sums: Σ w, Σ w x, Σ w x² per value (finite values only; the weight where a value
 /// is infinite apart), Σ w over the samples, Σ exp of the gravity LSE per joint.
-struct Acc<T> {
-    sw: Vec<T>,
-    swx: Vec<T>,
-    swx2: Vec<T>,
-    w_inf: Vec<f64>,
-    sw_all: T,
-    lse: Vec<T>,
+pub(crate) struct Acc<T> {
+    pub(crate) sw: Vec<T>,
+    pub(crate) swx: Vec<T>,
+    pub(crate) swx2: Vec<T>,
+    pub(crate) w_inf: Vec<f64>,
+    pub(crate) sw_all: T,
+    pub(crate) lse: Vec<T>,
 }
 
 impl<T: Lane> Acc<T> {
-    fn new(nm: usize, n: usize) -> Self {
+    pub(crate) fn new(nm: usize, n: usize) -> Self {
         let z = || vec![T::zero(); nm + 3];
         Acc {
             sw: z(),
@@ -560,7 +598,7 @@ impl<T: Lane> Acc<T> {
         }
     }
 
-    fn add(&mut self, i: usize, w: T, x: T) {
+    pub(crate) fn add(&mut self, i: usize, w: T, x: T) {
         let (w, x) = (w.finite_derivative(), x.finite_derivative());
         if x.is_finite() {
             self.sw[i] += w;
@@ -571,7 +609,7 @@ impl<T: Lane> Acc<T> {
         }
     }
 
-    fn merge(&mut self, o: &Self) {
+    pub(crate) fn merge(&mut self, o: &Self) {
         for i in 0..self.sw.len() {
             self.sw[i] += o.sw[i];
             self.swx[i] += o.swx[i];

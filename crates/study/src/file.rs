@@ -413,10 +413,48 @@ pub struct CostSpec {
     /// An optional uniformity term: weight × (std/mean of a metric).
     #[serde(default)]
     pub uniformity: Option<UniformitySpec>,
+    /// `joint` (the mean over the joint workspace) or `task` (over a grid of positions, the
+    /// best configuration of each; SPEC §4 "Redundancy").
+    #[serde(default)]
+    pub form: CostForm,
+    /// Task form: grid points per side in the arm's vertical plane.
+    #[serde(default = "task_grid")]
+    pub task_grid: usize,
+    /// Task form: configurations kept per position (sampled along its self-motion).
+    #[serde(default = "task_configurations")]
+    pub task_configurations: usize,
+    /// Task form: temperature of the soft minimum over a position's configurations, relative
+    /// to their mean cost.
+    #[serde(default = "task_temperature")]
+    pub task_temperature: f64,
+}
+
+/// Which integral the cost is (SPEC §4).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CostForm {
+    /// The weighted mean over the joint workspace.
+    #[default]
+    Joint,
+    /// The mean over a grid of operational-point positions of the best configuration reaching
+    /// each.
+    Task,
 }
 
 fn one() -> f64 {
     1.0
+}
+
+fn task_grid() -> usize {
+    11
+}
+
+fn task_configurations() -> usize {
+    16
+}
+
+fn task_temperature() -> f64 {
+    0.02
 }
 
 impl Default for CostSpec {
@@ -429,6 +467,10 @@ impl Default for CostSpec {
             speed_fraction: 1.0,
             gravity_bound: Default::default(),
             uniformity: None,
+            form: CostForm::Joint,
+            task_grid: task_grid(),
+            task_configurations: task_configurations(),
+            task_temperature: task_temperature(),
         }
     }
 }

@@ -11,6 +11,7 @@ mod export;
 mod family;
 mod file;
 mod study;
+mod taskform;
 
 pub use deflection::deflection;
 pub use design::{

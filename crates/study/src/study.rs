@@ -176,7 +176,9 @@ pub fn calibrate(design: &Design) -> Result<Calibration, StudyError> {
         alpha: [1.0; 3],
         w: [1.0; 3],
     };
-    let ev = Evaluator::new(design, None, unit)?;
+    // Always over the joint workspace: the task form's pick of configurations depends on
+    // the weights being calibrated.
+    let ev = Evaluator::new(design, None, unit)?.joint_form();
     let ws = ev.workspace(&design.start());
     let idx = |n: &str| METRICS.iter().position(|(m, _)| *m == n).unwrap_or(0);
     let kappa = [

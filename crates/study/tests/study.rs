@@ -394,3 +394,82 @@ fn every_constraint_kind_is_active_at_some_optimum() {
         );
     }
 }
+
+/// The shipped 4-joint design with its cost in the task form on a small grid.
+fn artisan4_task_form() -> Design {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/artisan4/design.toml");
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace("samples = 512", "samples = 64")
+        .replace(
+            "[cost]\n",
+            "[cost]\nform = \"task\"\ntask_grid = 5\ntask_configurations = 4\n",
+        );
+    Design::from_toml(&text, Some(&p)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The task form's gradient (the seeds carried onto their positions at η, the soft minimum,
+/// the weights) equals central differences of its value for every parameter.
+#[test]
+fn task_form_gradients_match_central_differences() {
+    let d = artisan4_task_form();
+    let cal = calibrate(&d).unwrap();
+    let weights = artisan_opspace::CostWeights {
+        alpha: cal.alpha,
+        w: cal.w,
+    };
+    let ev = Evaluator::new(&d, None, weights).unwrap();
+    let (positions, configurations) = ev.task_form_size().unwrap();
+    assert!(
+        positions >= 4 && configurations >= 3 * positions,
+        "{positions} {configurations}"
+    );
+    let eta = d.start();
+    let free: Vec<usize> = (0..d.dim()).collect();
+    for terms in [[true, false, false], [true, true, true]] {
+        let (v, g, _) = ev.values_and_gradients(&eta, &free, terms, false);
+        assert!(v.cost.is_finite() && v.cost > 0.0);
+        for (k, p) in d.parameters.iter().enumerate() {
+            let h = 1e-6 * (p.upper - p.lower);
+            let at = |s: f64| {
+                let mut e = eta.clone();
+                e[k] += s * h;
+                ev.values(&e, terms, false).cost
+            };
+            let fd = (at(1.0) - at(-1.0)) / (2.0 * h);
+            let scale = v.cost.abs() / (p.upper - p.lower);
+            assert!(
+                (g[k] - fd).abs() <= 1e-6 * scale.max(g[k].abs()),
+                "{terms:?} / {}: exact {:e}, central difference {fd:e}",
+                p.name,
+                g[k]
+            );
+        }
+    }
+}
+
+/// The task form takes each position's best configuration: its C1 mean is below the joint
+/// form's at the same design (the best of a self-motion beats the joint-space average), and
+/// the soft minimum tends to the smallest configuration cost as the temperature falls.
+#[test]
+fn task_form_picks_the_best_configuration() {
+    let d = artisan4_task_form();
+    let cal = calibrate(&d).unwrap();
+    let weights = artisan_opspace::CostWeights {
+        alpha: cal.alpha,
+        w: cal.w,
+    };
+    let task = Evaluator::new(&d, None, weights).unwrap();
+    let joint = Evaluator::new(&d, None, weights).unwrap().joint_form();
+    let eta = d.start();
+    let c1 = |ev: &Evaluator| ev.values(&eta, [true, false, false], false).cost;
+    let (t, j) = (c1(&task), c1(&joint));
+    assert!(t < 0.8 * j, "task form {t} vs joint form {j}");
+    let mut cold = d.clone();
+    cold.file.cost.task_temperature = 1e-4;
+    let mut warm = d.clone();
+    warm.file.cost.task_temperature = 1.0;
+    let c = |d: &Design| c1(&Evaluator::new(d, None, weights).unwrap());
+    let (cold, warm) = (c(&cold), c(&warm));
+    assert!(cold <= t && t < warm, "{cold} <= {t} < {warm}");
+}
