@@ -1,9 +1,9 @@
 //! Workspace integrator throughput: configurations per second of the whole metric bundle,
 //! on 1 and 2 threads, and the kernel alone over the same points (integration overhead).
 
+use artisan_analysis::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
-use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_workspace::{integrate, Options, Sampler, Weight};
 mod common;
 use common::{load, sobol_points};

@@ -2,9 +2,9 @@
 //! points (MODE=kernel), for instruction counts with callgrind; MODE=trivial, the integrator
 //! with an integrand that costs nothing; MODE=compare, in-process timing of both (minima of
 //! REPS alternating runs); MODE=speedup, `integrate` on 1 and 2 threads alike. ROBOT=puma for the PUMA 560 with its wrist locked.
+use artisan_analysis::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_dynamics::*;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
-use artisan_workspace::robot::{joint_domain, robot_request, RobotIntegrand};
 use artisan_workspace::{integrate, replicate_seed, Options, Sampler, Sobol, Weight};
 
 #[path = "../benches/common/mod.rs"]
@@ -131,7 +131,7 @@ fn main() {
     } else if std::env::var("MODE").as_deref() == Ok("trivial") {
         // The integrator's own cost: 16 metrics that cost nothing, a realistic conditioning.
         let f = artisan_workspace::FnIntegrand::new(
-            artisan_workspace::robot::ROBOT_METRICS
+            artisan_analysis::robot::ROBOT_METRICS
                 .iter()
                 .map(|(n, _)| *n),
             |q: &[f64], out: &mut [f64]| {

@@ -5,12 +5,12 @@ use crate::robot::{
     bad_input, check_chain_size, input_error, parse_list, require_torques, Numbers, RobotArgs,
 };
 use anyhow::Result;
-use artisan_dynamics::Model;
-use artisan_opspace::{CostWeights, Settings};
-use artisan_workspace::robot::{
+use artisan_analysis::robot::{
     calibrated_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
     ROBOT_METRICS,
 };
+use artisan_dynamics::Model;
+use artisan_opspace::{CostWeights, Settings};
 use artisan_workspace::{integrate, Domain, Options, Sampler, Stats, Weight};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -392,7 +392,7 @@ fn write_map(
     pool: &rayon::ThreadPool,
     path: &std::path::Path,
 ) -> Result<bool> {
-    use artisan_workspace::taskmap::{task_map_cancellable, Pick, PlaneGrid, TaskMapOptions};
+    use artisan_analysis::taskmap::{task_map_cancellable, Pick, PlaneGrid, TaskMapOptions};
     // (--task, --map-grid and --map-step were checked by `plan`.)
     let grid = PlaneGrid::arm_plane(model, &plan.settings, args.map_grid);
     let options = TaskMapOptions {
@@ -477,11 +477,11 @@ fn write_report(
     dir: &std::path::Path,
 ) -> Result<()> {
     use crate::figures::{command_line, design_figure_data, distributions, metric_rows};
+    use artisan_analysis::taskmap::{task_map, PlaneGrid, TaskMapOptions};
     use artisan_report::{
         acceleration_figure, conditioning_figure, distribution_figure, inertia_figure,
         AccelerationMeasure, Report,
     };
-    use artisan_workspace::taskmap::{task_map, PlaneGrid, TaskMapOptions};
     let grid = PlaneGrid::arm_plane(model, &plan.settings, args.report_grid);
     let options = TaskMapOptions {
         self_motion_step: args.map_step,

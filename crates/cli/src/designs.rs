@@ -4,14 +4,14 @@
 
 use crate::figures::{cdf_levels, command_line, design_figure_data, distributions, metric_rows};
 use anyhow::Result;
+use artisan_analysis::robot::{joint_domain, RobotIntegrand, TaskRegion};
+use artisan_analysis::taskmap::{task_map, PlaneGrid, TaskMapOptions};
 use artisan_dynamics::Model;
 use artisan_opspace::{CostWeights, Settings};
 use artisan_report::{
     acceleration_figure, conditioning_figure, distribution_figure, inertia_figure,
     AccelerationMeasure, Figure, ParameterRow, Report,
 };
-use artisan_workspace::robot::{joint_domain, RobotIntegrand, TaskRegion};
-use artisan_workspace::taskmap::{task_map, PlaneGrid, TaskMapOptions};
 use artisan_workspace::{integrate, Options, Sampler, Stats, Weight};
 use std::path::Path;
 

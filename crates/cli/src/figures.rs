@@ -1,13 +1,13 @@
 //! From a model's task map and workspace statistics to the plain data of `artisan-report`.
 
+use artisan_analysis::robot::ROBOT_METRICS;
+use artisan_analysis::taskmap::{figure_points, plane_posture, sample_postures, TaskMap};
 use artisan_dynamics::Model;
 use artisan_opspace::Settings;
 use artisan_report::{
     DesignDistribution, DesignFigureData, Ellipse2, MetricDistribution, MetricRow, MetricSummary,
     PositionSample, Samples,
 };
-use artisan_workspace::robot::ROBOT_METRICS;
-use artisan_workspace::taskmap::{figure_points, plane_posture, sample_postures, TaskMap};
 use artisan_workspace::Stats;
 
 /// The quantile levels asked of the integrator for the distribution figure: 0.005, then

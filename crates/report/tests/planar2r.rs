@@ -5,13 +5,13 @@
 
 mod common;
 
+use artisan_analysis::taskmap::{
+    figure_points, plane_posture, sample_postures, task_map, PlaneGrid, TaskMapOptions,
+};
 use artisan_dynamics::{ChainOptions, RobotDescription};
 use artisan_opspace::{CostWeights, Settings};
 use artisan_report::figures::style;
 use artisan_report::{inertia_figure, DesignFigureData, Ellipse2, PositionSample};
-use artisan_workspace::taskmap::{
-    figure_points, plane_posture, sample_postures, task_map, PlaneGrid, TaskMapOptions,
-};
 use common::*;
 use nalgebra::{Matrix2, SymmetricEigen};
 

@@ -5,10 +5,10 @@
 
 use crate::design::{ConstrainedQuantity, Design, Sense};
 use crate::file::{Statistic, TaskKind};
+use artisan_analysis::robot::first_joint_is_vertical;
+pub use artisan_analysis::robot::metric_value;
 use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model, Scalar};
 use artisan_opspace::{evaluate, CostWeights, Metrics, Request, Settings};
-use artisan_workspace::robot::first_joint_is_vertical;
-pub use artisan_workspace::robot::metric_value;
 use artisan_workspace::{Domain, PointSet, Sampler, Weight};
 use nalgebra::Vector3;
 use num_dual::DualSVec64;
@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 /// The workspace metrics a design study can integrate, with units (the order of
 /// [`metric_value`]: the integrator's table).
-pub const METRICS: [(&str, &str); 16] = artisan_workspace::robot::ROBOT_METRICS;
+pub const METRICS: [(&str, &str); 16] = artisan_analysis::robot::ROBOT_METRICS;
 
 /// Directions per forward-mode pass.
 pub const LANES: usize = 8;

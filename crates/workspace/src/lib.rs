@@ -45,9 +45,7 @@ mod error;
 mod integrand;
 mod integrate;
 mod joe_kuo;
-pub mod robot;
 mod sampler;
-pub mod taskmap;
 mod weight;
 
 pub use domain::{Domain, DroppedDim};

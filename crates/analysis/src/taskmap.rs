@@ -42,9 +42,9 @@
 #![allow(clippy::needless_range_loop)] // dense linear algebra reads clearer with indices
 
 use crate::robot::{robot_request, write_metrics, ROBOT_METRICS};
-use crate::{Error, Result, Sobol};
 use artisan_dynamics::{forward_kinematics, jacobian, Data, JointKind, Model};
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
+use artisan_workspace::{Error, Result, Sobol};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

@@ -1,8 +1,8 @@
 //! The robot integrand over real arms: integrating out a vertical first joint, determinism.
 
+use artisan_analysis::robot::*;
 use artisan_dynamics::*;
 use artisan_opspace::{CostWeights, Settings};
-use artisan_workspace::robot::*;
 use artisan_workspace::*;
 use std::path::PathBuf;
 

@@ -1,9 +1,9 @@
 //! The robot integrand: operational-space metrics of a chain over its joint workspace
 //! (SPEC §4-§5), and the domain it is integrated over.
 
-use crate::{smoothstep, Domain, Integrand, Result, SampleInfo};
 use artisan_dynamics::{Data, Model, Scalar};
 use artisan_opspace::{evaluate, CostWeights, Metrics, Request, Settings};
+use artisan_workspace::{smoothstep, Domain, Integrand, Result, SampleInfo, Stats};
 
 /// The metrics a [`RobotIntegrand`] reports per configuration, in this order, with units.
 pub const ROBOT_METRICS: [(&str, &str); 16] = [
@@ -229,7 +229,7 @@ pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
 /// wᵢ = 1 / mean Cᵢ, so that every term is 1 at the calibration design. A term whose halves
 /// are not finite (e.g. κ(Ev) infinite on the whole workspace) gets wᵢ = 0 and is named in
 /// the returned list.
-pub fn calibrated_weights(stats: &crate::Stats) -> (CostWeights, Vec<&'static str>) {
+pub fn calibrated_weights(stats: &Stats) -> (CostWeights, Vec<&'static str>) {
     let mean = |n: &str| stats.metric(n).map_or(f64::NAN, |m| m.mean);
     let mut weights = CostWeights::default();
     let mut off = Vec::new();

@@ -2,13 +2,13 @@
 //! redundant arm's self-motion against the analytic family, the PUMA's branches, and
 //! thread-count independence.
 
+use artisan_analysis::taskmap::{
+    reaching_configurations, task_map, Family, Pick, PlaneGrid, TaskMap, TaskMapOptions,
+};
 use artisan_dynamics::{
     forward_kinematics, jacobian, ActuatorTable, ChainOptions, Data, Model, RobotDescription,
 };
 use artisan_opspace::{CostWeights, Settings};
-use artisan_workspace::taskmap::{
-    reaching_configurations, task_map, Family, Pick, PlaneGrid, TaskMap, TaskMapOptions,
-};
 use std::f64::consts::PI;
 use std::path::PathBuf;
 

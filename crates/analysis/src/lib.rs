@@ -1,0 +1,17 @@
+//! The robot workspace (SPEC §4, §5, §7): what `artisan-workspace`'s robot-agnostic integrator
+//! integrates when the integrand is a manipulator.
+//!
+//! * [`robot`]: the operational-space metrics of a chain as an
+//!   [`Integrand`](artisan_workspace::Integrand) ([`robot::RobotIntegrand`], in the order of
+//!   [`robot::ROBOT_METRICS`]), the joint box it is integrated over
+//!   ([`robot::joint_domain`]), the task-space factor of the weight ([`robot::TaskRegion`]) and
+//!   the calibration of the cost weights ([`robot::calibrated_weights`]).
+//! * [`taskmap`]: the metrics over a plane of operational-point positions, with every
+//!   configuration that reaches each position (inverse kinematics, self-motion).
+//!
+//! Errors are those of the integrator ([`artisan_workspace::Error`]).
+
+#![warn(missing_docs)]
+
+pub mod robot;
+pub mod taskmap;
