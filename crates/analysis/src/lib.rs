@@ -9,9 +9,13 @@
 //! * [`taskmap`]: the metrics over a plane of operational-point positions, with every
 //!   configuration that reaches each position (inverse kinematics, self-motion).
 //!
+//! * [`positions`]: designs compared over a common grid of operational-point positions
+//!   (SPEC §7 (b)), and the shoulder and arm plane every comparison measures from.
+//!
 //! Errors are those of the integrator ([`artisan_workspace::Error`]).
 
 #![warn(missing_docs)]
 
+pub mod positions;
 pub mod robot;
 pub mod taskmap;

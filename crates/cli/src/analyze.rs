@@ -227,7 +227,7 @@ fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
     };
     let region = match args.min_radius {
         Some(r) if (0.0..=1e6).contains(&r) => Some(TaskRegion {
-            centre: crate::positions::shoulder(model),
+            centre: artisan_analysis::positions::shoulder(model),
             min_radius: r,
             blend: 0.05,
         }),

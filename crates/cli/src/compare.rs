@@ -1,5 +1,5 @@
 //! `artisan-design compare`: designs side by side over their own joint workspaces (SPEC §7 (a))
-//! and over common wrist positions (SPEC §7 (b), [`crate::positions`]).
+//! and over common wrist positions (SPEC §7 (b), [`artisan_analysis::positions`]).
 
 use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
 use crate::robot::{bad_input, input_error, InputError};
@@ -318,7 +318,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let names: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     outln!("{}", comparison_table(&names, &stats));
     if args.grid > 0 {
-        use crate::positions::{
+        use artisan_analysis::positions::{
             common_positions, position_rows, position_statement, position_table, PositionOptions,
         };
         let designs: Vec<_> = specs

@@ -46,7 +46,7 @@ pub fn design_stats(case: &DesignCase, weights: CostWeights, n: u64, seed: u64) 
     }
     let mut f = RobotIntegrand::<3>::new(model, case.settings.clone(), weights);
     f.region = case.min_radius.map(|r| TaskRegion {
-        centre: crate::positions::shoulder(model),
+        centre: artisan_analysis::positions::shoulder(model),
         min_radius: r,
         blend: 0.05,
     });

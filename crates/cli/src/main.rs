@@ -24,7 +24,6 @@ mod merge;
 mod metrics;
 mod optimize;
 mod output;
-mod positions;
 mod robot;
 
 use clap::{Parser, Subcommand};

@@ -480,7 +480,7 @@ struct PositionComparison {
     /// What was compared, in words.
     statement: String,
     /// The rows, one value per design.
-    rows: Vec<crate::positions::PositionRow>,
+    rows: Vec<artisan_analysis::positions::PositionRow>,
 }
 
 /// Sobol points per replicate (4 replicates, the optimizer's seed + 1) of the comparison and
@@ -505,7 +505,7 @@ fn compare_and_report(
 )> {
     use crate::compare::{comparison_rows, comparison_table, spec_model, DesignSpec};
     use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
-    use crate::positions::{
+    use artisan_analysis::positions::{
         common_positions, position_rows, position_statement, position_table, PositionOptions,
     };
     use artisan_report::{optimization_figure, OptimizationHistory, StepHistory};
@@ -569,7 +569,7 @@ fn compare_and_report(
     );
     let limited: Vec<artisan_dynamics::Model> = designs
         .iter()
-        .map(|(_, m, _, r)| crate::positions::with_ranges(m, r.as_deref()))
+        .map(|(_, m, _, r)| artisan_analysis::positions::with_ranges(m, r.as_deref()))
         .collect();
     let pos_designs: Vec<_> = limited
         .iter()

@@ -24,10 +24,11 @@
 
 use crate::eval::{scalar_re, smooth, Acc, Evaluator, Lane, WorkspaceValues, METRICS};
 use crate::StudyError;
+use artisan_analysis::positions::{arm_frame, shoulder};
+use artisan_analysis::robot::metric_value;
+use artisan_analysis::taskmap::{reach_bound, reaching_configurations, TaskMapOptions};
 use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model};
 use artisan_opspace::{evaluate, Metrics};
-use artisan_workspace::robot::metric_value;
-use artisan_workspace::taskmap::{reach_bound, reaching_configurations, TaskMapOptions};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
@@ -48,20 +49,6 @@ pub(crate) struct TaskSamples {
     temperature: f64,
 }
 
-/// The world x and z of the shoulder and y of the arm plane of `model` at q = 0, m.
-fn arm_frame(model: &Model, point: [f64; 3]) -> [f64; 3] {
-    let q: Vec<f64> = model
-        .joints()
-        .iter()
-        .map(|j| 0.0f64.clamp(j.lower, j.upper))
-        .collect();
-    let mut data = Data::new(model);
-    forward_kinematics(model, &mut data, &q);
-    jacobian(model, &mut data, &Vector3::from(point));
-    let s = data.bodies[1.min(model.nq() - 1)].translation;
-    [s.x, data.op_position.y, s.z]
-}
-
 impl TaskSamples {
     /// The grid and seeds from the start design of `ev` (see the module documentation).
     pub(crate) fn new(ev: &Evaluator) -> Result<Self, StudyError> {
@@ -73,7 +60,7 @@ impl TaskSamples {
             j.upper = r[1];
         }
         let n = model.nq();
-        let frame = arm_frame(&model, file.robot.point);
+        let frame = arm_frame(&model, &ev.settings);
         let reach = reach_bound(&model, &ev.settings);
         let half = 1.02 * reach;
         let g = file.cost.task_grid;
@@ -96,16 +83,7 @@ impl TaskSamples {
         let options = TaskMapOptions::default();
         let band = ev.band;
         let keep = file.cost.task_configurations;
-        let shoulder = {
-            let q: Vec<f64> = model
-                .joints()
-                .iter()
-                .map(|j| 0.0f64.clamp(j.lower, j.upper))
-                .collect();
-            let mut data = Data::new(&model);
-            forward_kinematics(&model, &mut data, &q);
-            data.bodies[1.min(n - 1)].translation
-        };
+        let shoulder = Vector3::from(shoulder(&model));
         let cells: Vec<Option<([f64; 3], Vec<f64>)>> = (0..g * g)
             .into_par_iter()
             .map_init(

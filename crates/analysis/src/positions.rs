@@ -13,12 +13,10 @@
 //! A position is common when every design has, there, a finite value of every compared
 //! metric and it is at least `min_radius` from the design's [`shoulder`].
 
+use crate::robot::{metric_value, robot_request};
+use crate::taskmap::{metric_index, reach_bound, reaching_configurations, TaskMapOptions};
 use artisan_dynamics::{forward_kinematics, Data, Model};
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
-use artisan_workspace::robot::{metric_value, robot_request};
-use artisan_workspace::taskmap::{
-    metric_index, reach_bound, reaching_configurations, TaskMapOptions,
-};
 use rayon::prelude::*;
 
 /// The compared metrics (names of the integrator's table) and whether larger is better.
@@ -346,7 +344,9 @@ mod tests {
     use artisan_dynamics::{ChainOptions, RobotDescription};
 
     fn load(urdf: &str, tip: &str) -> Model {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(urdf);
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(urdf);
         let d = RobotDescription::from_file(&path).unwrap();
         let opts = ChainOptions {
             tip: Some(tip.into()),
