@@ -24,4 +24,11 @@ for k in 0 1 2 3 4; do
   $bin optimize robots/artisan4/design.toml --sweep-index "$k" --quiet > /dev/null || [ $? -eq 1 ]
 done
 $bin merge reports/artisan4 > /dev/null
+# The same study with the task-space form of the cost, and the designs the two forms give side
+# by side with the PUMA 560 (exit 1: a step ended on its iteration limit; the report is written).
+$bin optimize robots/artisan4/design.toml --cost-form task --quiet > /dev/null || [ $? -eq 1 ]
+$bin compare \
+  "robots/puma560/puma560.urdf:tip=link3:point=-0.0203,-0.4331,0:payload=2.5:name=PUMA 560" \
+  reports/artisan4:name=joint-form reports/artisan4-task:name=task-form \
+  --min-radius 0.25 > reports/artisan4-forms.txt
 echo "reports written to reports/"
