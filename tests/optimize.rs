@@ -295,6 +295,20 @@ fn malformed_design_files_name_key_and_line() {
         "not an active joint",
         "[[actuator]]",
     );
+    case(
+        "task form of the cost on a planar task",
+        "alpha = [2.0, 0, 0]",
+        "alpha = [2.0, 0, 0]\nform = \"task\"",
+        "needs a position task",
+        "form",
+    );
+    case(
+        "task-form grid too small",
+        "alpha = [2.0, 0, 0]",
+        "alpha = [2.0, 0, 0]\ntask_grid = 1",
+        "task_grid",
+        "task_grid",
+    );
     let dir = tempfile::tempdir().unwrap();
     let mut problems = Vec::new();
     for (k, (what, text, needle, line)) in cases.iter().enumerate() {
@@ -396,6 +410,26 @@ fn sweep_index_out_of_range_is_bad_input() {
     let (code, _, err) = run(&["merge", dir.path().to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("no sweep-K/result.json"), "{err}");
+}
+
+/// `--cost-form task` on a design whose task is not a position is bad input, and writes
+/// nothing.
+#[test]
+fn task_form_of_a_planar_design_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "planar.toml", &base_design());
+    let out = dir.path().join("o");
+    let (code, _, err) = run(&[
+        "optimize",
+        p.to_str().unwrap(),
+        "--cost-form",
+        "task",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("needs a position task"), "{err}");
+    assert!(!out.exists());
 }
 
 /// `compare` of two robots prints the table with ratios and writes a report with no script

@@ -1327,31 +1327,26 @@ fn check_cost(f: &DesignFile) -> Result<(), (String, String)> {
             return e("uniformity.weight", format!("{} must be >= 0", u.weight));
         }
     }
-    if c.form == crate::CostForm::Task {
-        if f.robot.task != TaskKind::Position {
-            return e(
-                "form",
-                "the task form needs a position task (robot.task = \"position\")".into(),
-            );
-        }
-        if !(2..=101).contains(&c.task_grid) {
-            return e("task_grid", format!("{} must be in 2..=101", c.task_grid));
-        }
-        if !(1..=256).contains(&c.task_configurations) {
-            return e(
-                "task_configurations",
-                format!("{} must be in 1..=256", c.task_configurations),
-            );
-        }
-        if !(c.task_temperature.is_finite()
-            && c.task_temperature > 0.0
-            && c.task_temperature <= 1.0)
-        {
-            return e(
-                "task_temperature",
-                format!("{} must be in (0, 1]", c.task_temperature),
-            );
-        }
+    if c.form == crate::CostForm::Task && f.robot.task != TaskKind::Position {
+        return e(
+            "form",
+            "the task form needs a position task (robot.task = \"position\")".into(),
+        );
+    }
+    if !(2..=101).contains(&c.task_grid) {
+        return e("task_grid", format!("{} must be in 2..=101", c.task_grid));
+    }
+    if !(1..=256).contains(&c.task_configurations) {
+        return e(
+            "task_configurations",
+            format!("{} must be in 1..=256", c.task_configurations),
+        );
+    }
+    if !(c.task_temperature.is_finite() && c.task_temperature > 0.0 && c.task_temperature <= 1.0) {
+        return e(
+            "task_temperature",
+            format!("{} must be in (0, 1]", c.task_temperature),
+        );
     }
     Ok(())
 }
