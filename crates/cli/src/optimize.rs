@@ -390,6 +390,12 @@ fn summary(design: &Design, r: &OptimizeReport) -> String {
         "study `{}`: {} samples (Sobol, seed {})",
         st.name, st.samples, st.seed
     );
+    if let Some((p, c)) = st.task_form {
+        let _ = writeln!(
+            s,
+            "cost in the task form: {c} configurations at {p} positions (the samples serve the gravity maximum)"
+        );
+    }
     for step in &st.steps {
         let _ = writeln!(
             s,

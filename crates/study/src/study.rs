@@ -115,6 +115,9 @@ pub struct StudyResult {
     pub samples: usize,
     /// Seed.
     pub seed: u64,
+    /// The task form of the cost: its positions and configurations (`None`: the joint form).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub task_form: Option<(usize, usize)>,
     /// Weights used.
     pub calibration: Calibration,
     /// Parameter values at the start.
@@ -533,7 +536,7 @@ pub fn run_study(
                 done: steps.clone(),
             };
             return Ok((
-                study_result(design, calibration, ev.samples(), here, steps, true),
+                study_result(design, calibration, &ev, here, steps, true),
                 Some(c),
             ));
         }
@@ -615,7 +618,7 @@ pub fn run_study(
         });
     }
     Ok((
-        study_result(design, calibration, ev.samples(), eta, steps, false),
+        study_result(design, calibration, &ev, eta, steps, false),
         None,
     ))
 }
@@ -624,14 +627,15 @@ pub fn run_study(
 fn study_result(
     design: &Design,
     calibration: &Calibration,
-    samples: usize,
+    ev: &Evaluator,
     end: Vec<f64>,
     steps: Vec<StepResult>,
     interrupted: bool,
 ) -> StudyResult {
     StudyResult {
         name: design.file.name.clone(),
-        samples,
+        samples: ev.samples(),
+        task_form: ev.task_form_size(),
         seed: design.file.workspace.seed,
         calibration: calibration.clone(),
         start: design.start(),
