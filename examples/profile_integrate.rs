@@ -131,9 +131,7 @@ fn main() {
     } else if std::env::var("MODE").as_deref() == Ok("trivial") {
         // The integrator's own cost: 16 metrics that cost nothing, a realistic conditioning.
         let f = artisan_workspace::FnIntegrand::new(
-            artisan_analysis::robot::ROBOT_METRICS
-                .iter()
-                .map(|(n, _)| *n),
+            artisan_opspace::METRICS.iter().map(|d| d.name),
             |q: &[f64], out: &mut [f64]| {
                 for (k, o) in out.iter_mut().enumerate() {
                     *o = 1.0 + q[1] * k as f64;

@@ -2,8 +2,8 @@
 //! integrates when the integrand is a manipulator.
 //!
 //! * [`robot`]: the operational-space metrics of a chain as an
-//!   [`Integrand`](artisan_workspace::Integrand) ([`robot::RobotIntegrand`], in the order of
-//!   [`robot::ROBOT_METRICS`]), the joint box it is integrated over
+//!   [`Integrand`](artisan_workspace::Integrand) ([`robot::RobotIntegrand`], one value per
+//!   entry of [`artisan_opspace::METRICS`]), the joint box it is integrated over
 //!   ([`robot::joint_domain`]), the task-space factor of the weight ([`robot::TaskRegion`]) and
 //!   the calibration of the cost weights ([`robot::calibrated_weights`]).
 //! * [`taskmap`]: the metrics over a plane of operational-point positions, with every

@@ -1,29 +1,11 @@
 //! The robot integrand: operational-space metrics of a chain over its joint workspace
 //! (SPEC §4-§5), and the domain it is integrated over.
 
-use artisan_dynamics::{Data, Model, Scalar};
-use artisan_opspace::{evaluate, CostWeights, Metrics, Request, Settings};
+use artisan_dynamics::{Data, Model};
+use artisan_opspace::{
+    evaluate, CostWeights, Metrics, Request, Settings, METRICS, METRICS_REQUEST,
+};
 use artisan_workspace::{smoothstep, Domain, Integrand, Result, SampleInfo, Stats};
-
-/// The metrics a [`RobotIntegrand`] reports per configuration, in this order, with units.
-pub const ROBOT_METRICS: [(&str, &str); 16] = [
-    ("norm_Lambda", "kg"),
-    ("kappa_Lambda", "1"),
-    ("mean_effective_inertia", "kg"),
-    ("norm_E0", "m/s²"),
-    ("kappa_E0", "1"),
-    ("sigma_min_E0", "m/s²"),
-    ("norm_Ev", "m/s²"),
-    ("kappa_Ev", "1"),
-    ("a_min", "m/s²"),
-    ("a_min_v", "m/s²"),
-    ("kappa_J", "1"),
-    ("manipulability", "m/(N·m·s²)"),
-    ("C1", "kg"),
-    ("C2", "s²/m"),
-    ("C3", "s²/m"),
-    ("C", "1"),
-];
 
 /// An optional task-space factor of the weight: keeps the operational point at least
 /// `min_radius` (m) from `centre` (world, m), blending in over `blend` metres with the
@@ -51,7 +33,7 @@ impl TaskRegion {
 }
 
 /// The operational-space metrics of `model` as an [`Integrand`]: per configuration, the
-/// values of [`ROBOT_METRICS`] at zero velocity; the weight's conditioning is
+/// values of [`METRICS`] at zero velocity; the weight's conditioning is
 /// r(q) = σ_min(WJ)/σ_max(WJ). A kinematically singular configuration is `valid = false`
 /// (the default weight is already 0 there). M is the task dimension (3 or 6, or 2 with `rows`).
 #[derive(Debug, Clone)]
@@ -88,46 +70,17 @@ pub struct RobotScratch<const M: usize> {
     qd: Vec<f64>,
 }
 
-/// The value of metric `k` of [`ROBOT_METRICS`] in an evaluated buffer, in any scalar (the one
-/// place that knows the order of the table).
-#[inline]
-pub fn metric_value<T: Scalar, const M: usize>(m: &Metrics<T, M>, k: usize) -> T {
-    match k {
-        0 => m.norm_lambda,
-        1 => m.kappa_lambda,
-        2 => m.mean_effective_inertia,
-        3 => m.norm_e0,
-        4 => m.kappa_e0,
-        5 => m.sigma_e0[0],
-        6 => m.norm_ev,
-        7 => m.kappa_ev,
-        8 => m.a_min,
-        9 => m.a_min_v,
-        10 => m.kappa_j,
-        11 => m.manipulability,
-        12 => m.cost_terms[0],
-        13 => m.cost_terms[1],
-        14 => m.cost_terms[2],
-        _ => m.cost,
-    }
-}
-
-/// Writes the [`ROBOT_METRICS`] of an evaluated buffer into `out` (+∞ stays +∞: the
-/// integrator counts it per metric).
+/// Writes the values of [`METRICS`] of an evaluated buffer into `out`, in table order (+∞
+/// stays +∞: the integrator counts it per metric).
 pub fn write_metrics<const M: usize>(m: &Metrics<f64, M>, out: &mut [f64]) {
-    for (k, o) in out.iter_mut().enumerate().take(ROBOT_METRICS.len()) {
-        *o = metric_value(m, k);
+    for (d, o) in METRICS.iter().zip(out.iter_mut()) {
+        *o = d.value(m);
     }
 }
 
-/// What the bundle of [`ROBOT_METRICS`] needs (no μ, no eigenvectors).
+/// What the bundle of [`METRICS`] needs (no μ, no J̄, no eigenvectors).
 pub fn robot_request() -> Request {
-    Request {
-        mu: false,
-        ellipsoid: false,
-        jbar: false,
-        ..Request::all()
-    }
+    METRICS_REQUEST
 }
 
 impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
@@ -142,7 +95,7 @@ impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
     }
 
     fn metric_names(&self) -> Vec<String> {
-        ROBOT_METRICS.iter().map(|(n, _)| n.to_string()).collect()
+        METRICS.iter().map(|d| d.name.to_string()).collect()
     }
 
     fn eval(&self, q: &[f64], s: &mut Self::Scratch, out: &mut [f64]) -> SampleInfo {

@@ -27,7 +27,7 @@
 //!   r ≥ 2 it samples curves through the seeds (the null-space direction is transported by
 //!   projecting the previous one), not the whole r-dimensional manifold.
 //!
-//! At each configuration the [`ROBOT_METRICS`] are evaluated (zero velocity); a
+//! At each configuration the [`METRICS`] are evaluated (zero velocity); a
 //! configuration flagged singular ([`artisan_opspace::Flags::is_singular`]) is counted and left
 //! out of the statistics. Per point and metric the map reports min, max and mean over the
 //! non-singular configurations (the mean is the plain mean of the samples: for r = 1
@@ -41,15 +41,16 @@
 
 #![allow(clippy::needless_range_loop)] // dense linear algebra reads clearer with indices
 
-use crate::robot::{robot_request, write_metrics, ROBOT_METRICS};
+use crate::robot::{robot_request, write_metrics};
 use artisan_dynamics::{forward_kinematics, jacobian, Data, JointKind, Model};
+use artisan_opspace::METRICS;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::{Error, Result, Sobol};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-const NM: usize = ROBOT_METRICS.len();
+const NM: usize = METRICS.len();
 
 // ---------------------------------------------------------------------------------- grid
 
@@ -242,7 +243,7 @@ pub struct TaskMapOptions {
     pub max_self_motion_steps: usize,
     /// Gauss-Newton iterations of the re-projection after each predictor step (default 8).
     pub corrector_iterations: usize,
-    /// The metric (a name of [`ROBOT_METRICS`]) whose extreme configurations are reported per
+    /// The metric (a name of [`METRICS`]) whose extreme configurations are reported per
     /// point; `None`: none (default `Some("norm_Lambda")`, the largest eigenvalue of Λ).
     pub extreme_metric: Option<String>,
     /// Keep every configuration of every point in the output (default false: large).
@@ -306,9 +307,9 @@ impl TaskMapOptions {
     }
 }
 
-/// Index of a metric name in [`ROBOT_METRICS`].
+/// Index of a metric name in [`METRICS`].
 pub fn metric_index(name: &str) -> Option<usize> {
-    ROBOT_METRICS.iter().position(|(n, _)| *n == name)
+    METRICS.iter().position(|d| d.name == name)
 }
 
 // -------------------------------------------------------------------------------- output
@@ -316,7 +317,7 @@ pub fn metric_index(name: &str) -> Option<usize> {
 /// A metric's name and unit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MetricInfo {
-    /// Name, as in [`ROBOT_METRICS`].
+    /// Name, as in [`METRICS`].
     pub name: String,
     /// Unit.
     pub unit: String,
@@ -1200,7 +1201,7 @@ pub fn task_map_cancellable<const M: usize>(
                         })
                         .collect(),
                     extremes: ext.map(|(lo, il, hi, ih)| Extremes {
-                        metric: ROBOT_METRICS[extreme.unwrap_or(0)].0.to_string(),
+                        metric: METRICS[extreme.unwrap_or(0)].name.to_string(),
                         min_value: lo,
                         min_config: fam.config(il).to_vec(),
                         max_value: hi,
@@ -1261,11 +1262,11 @@ pub fn task_map_cancellable<const M: usize>(
         settings: settings.clone(),
         weights: *weights,
         grid: grid.clone(),
-        metrics: ROBOT_METRICS
+        metrics: METRICS
             .iter()
-            .map(|(n, u)| MetricInfo {
-                name: n.to_string(),
-                unit: u.to_string(),
+            .map(|d| MetricInfo {
+                name: d.name.to_string(),
+                unit: d.unit.to_string(),
             })
             .collect(),
         accuracy: Accuracy {

@@ -7,10 +7,9 @@ use crate::robot::{
 use anyhow::Result;
 use artisan_analysis::robot::{
     calibrated_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
-    ROBOT_METRICS,
 };
 use artisan_dynamics::Model;
-use artisan_opspace::{CostWeights, Settings};
+use artisan_opspace::{CostWeights, Settings, METRICS};
 use artisan_workspace::{integrate, Domain, Options, Sampler, Stats, Weight};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -351,7 +350,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
             "weight": plan.weight,
             "task_region": plan.region,
             "domain": {"lower": plan.domain.lower(), "upper": plan.domain.upper()},
-            "units": ROBOT_METRICS.iter().map(|(n, u)| (n.to_string(), json!(u))).collect::<serde_json::Map<_, _>>(),
+            "units": METRICS.iter().map(|d| (d.name.to_string(), json!(d.unit))).collect::<serde_json::Map<_, _>>(),
             "stats": stats,
         });
         let text = serde_json::to_string_pretty(&out)?;
@@ -724,7 +723,7 @@ fn print_table(
         "unit",
         "inf %"
     );
-    for (m, (_, unit)) in stats.metrics.iter().zip(ROBOT_METRICS.iter()) {
+    for (m, d) in stats.metrics.iter().zip(METRICS.iter()) {
         outln!(
             "{:<24} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>11} {:>8.2}",
             m.name,
@@ -735,7 +734,7 @@ fn print_table(
             fmt(m.max),
             fmt(m.std),
             fmt(m.cv),
-            unit,
+            d.unit,
             100.0 * m.nonfinite_fraction
         );
     }

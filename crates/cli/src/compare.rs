@@ -4,7 +4,7 @@ use crate::designs::{design_figures, design_stats, write_designs_report, DesignC
 use crate::robot::{bad_input, input_error, InputError};
 use anyhow::Result;
 use artisan_dynamics::{ActuatorTable, ChainOptions, Inertia, Model, RobotDescription};
-use artisan_opspace::{CostWeights, Settings};
+use artisan_opspace::{metric, CostWeights, Settings};
 use artisan_workspace::Stats;
 use clap::Args;
 use nalgebra::{Matrix3, Vector3};
@@ -172,29 +172,26 @@ pub fn spec_model(spec: &DesignSpec) -> Result<Model> {
     Ok(layout.model(&parts))
 }
 
-/// A statistic of a metric in the comparison.
+/// A statistic of a metric in the comparison: label, metric (its unit from the table),
+/// statistic.
 type Row = (
     &'static str,
     &'static str,
     fn(&artisan_workspace::MetricStats) -> f64,
 );
 
-/// The comparison's rows (label, unit, statistic) and the metric each reads (SPEC §7).
+/// The comparison's rows (SPEC §7).
 const ROWS: [Row; 6] = [
-    ("mean effective inertia, mean", "kg", |m| m.mean),
-    ("a_min, mean", "m/s²", |m| m.mean),
-    ("a_min, minimum", "m/s²", |m| m.min),
-    ("kappa_E0, mean", "1", |m| m.mean),
-    ("kappa_E0, std/mean", "1", |m| m.cv),
-    ("kappa_Lambda, mean", "1", |m| m.mean),
-];
-const ROW_METRICS: [&str; 6] = [
-    "mean_effective_inertia",
-    "a_min",
-    "a_min",
-    "kappa_E0",
-    "kappa_E0",
-    "kappa_Lambda",
+    (
+        "mean effective inertia, mean",
+        "mean_effective_inertia",
+        |m| m.mean,
+    ),
+    ("a_min, mean", "a_min", |m| m.mean),
+    ("a_min, minimum", "a_min", |m| m.min),
+    ("kappa_E0, mean", "kappa_E0", |m| m.mean),
+    ("kappa_E0, std/mean", "kappa_E0", |m| m.cv),
+    ("kappa_Lambda, mean", "kappa_Lambda", |m| m.mean),
 ];
 
 /// One design's values of the comparison rows (as `result.json` stores them).
@@ -218,8 +215,7 @@ pub fn comparison_rows(names: &[String], stats: &[Stats]) -> Vec<ComparisonRow> 
             labels: ROWS.iter().map(|r| r.0.to_string()).collect(),
             values: ROWS
                 .iter()
-                .zip(ROW_METRICS)
-                .map(|((_, _, f), m)| st.metric(m).map_or(f64::NAN, f))
+                .map(|&(_, m, f)| st.metric(m).map_or(f64::NAN, f))
                 .collect(),
         })
         .collect()
@@ -228,8 +224,6 @@ pub fn comparison_rows(names: &[String], stats: &[Stats]) -> Vec<ComparisonRow> 
 /// The comparison table: per design the metrics of SPEC §7 and their ratios to the first.
 pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
     use std::fmt::Write as _;
-    let rows = ROWS;
-    let metric = ROW_METRICS;
     let mut s = String::new();
     let _ = write!(s, "{:<30} {:>6}", "(a) own joint workspace", "unit");
     for n in names {
@@ -241,7 +235,8 @@ pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
         let _ = write!(s, " {ratio_head:>12}");
     }
     let _ = writeln!(s);
-    for ((label, unit, f), m) in rows.iter().zip(metric) {
+    for &(label, m, f) in &ROWS {
+        let unit = metric(m).map_or("", |d| d.unit);
         let _ = write!(s, "{label:<30} {unit:>6}");
         let vals: Vec<f64> = stats
             .iter()
@@ -258,9 +253,9 @@ pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
     // The error estimate of the means: one standard error from the independent scrambles.
     let _ = write!(s, "{:<37}", "largest standard error of a mean");
     for st in stats {
-        let e = metric
+        let e = ROWS
             .iter()
-            .filter_map(|m| st.metric(m))
+            .filter_map(|&(_, m, _)| st.metric(m))
             .filter_map(|m| m.error.map(|e| e / m.mean.abs()))
             .fold(0.0, f64::max);
         let _ = write!(s, " {:>13.2}%", 100.0 * e);

@@ -1,9 +1,8 @@
 //! From a model's task map and workspace statistics to the plain data of `artisan-report`.
 
-use artisan_analysis::robot::ROBOT_METRICS;
 use artisan_analysis::taskmap::{figure_points, plane_posture, sample_postures, TaskMap};
 use artisan_dynamics::Model;
-use artisan_opspace::Settings;
+use artisan_opspace::{metric, Settings, METRICS};
 use artisan_report::{
     DesignDistribution, DesignFigureData, Ellipse2, MetricDistribution, MetricRow, MetricSummary,
     PositionSample, Samples,
@@ -74,17 +73,17 @@ pub fn design_figure_data(
 }
 
 /// One statistics row per metric of `stats` (all designs in `stats`, in order), with the units
-/// of [`ROBOT_METRICS`].
+/// of [`METRICS`].
 pub fn metric_rows(stats: &[&Stats]) -> Vec<MetricRow> {
-    ROBOT_METRICS
+    METRICS
         .iter()
-        .map(|(name, unit)| MetricRow {
-            metric: name.to_string(),
-            unit: unit.to_string(),
+        .map(|d| MetricRow {
+            metric: d.name.to_string(),
+            unit: d.unit.to_string(),
             values: stats
                 .iter()
                 .map(|s| {
-                    s.metric(name).map(|m| MetricSummary {
+                    s.metric(d.name).map(|m| MetricSummary {
                         mean: m.mean,
                         median: m.median,
                         min: m.min,
@@ -106,7 +105,7 @@ pub fn distributions(designs: &[(&str, &Stats)]) -> Vec<MetricDistribution> {
     DISTRIBUTION_METRICS
         .iter()
         .filter_map(|name| {
-            let unit = ROBOT_METRICS.iter().find(|(n, _)| n == name)?.1;
+            let unit = metric(name)?.unit;
             let designs: Vec<DesignDistribution> = designs
                 .iter()
                 .filter_map(|(d, s)| {

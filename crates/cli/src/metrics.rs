@@ -8,7 +8,9 @@ use anyhow::Result;
 use artisan_dynamics::{
     coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, jdot_qd, Data, Model,
 };
-use artisan_opspace::{evaluate, CostWeights, GravityBound, Metrics, Norm, Request, Settings};
+use artisan_opspace::{
+    evaluate, CostWeights, GravityBound, Metrics, Norm, Request, Settings, METRICS,
+};
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
 use serde_json::{json, Map, Value};
@@ -282,8 +284,11 @@ pub fn opspace_entry<const M: usize>(
     );
     put("flags", json!(m.flags));
     let when = |ok: bool, v: Value| if ok { v } else { Value::Null };
+    // Every metric of the table (the keys are written sorted, wherever they are put).
+    for d in &METRICS {
+        put(d.name, when(d.computed(&c), num(d.value(m))));
+    }
     put("conditioning", when(c.conditioning, num(m.conditioning)));
-    put("kappa_J", when(c.conditioning, num(m.kappa_j)));
     put("Lambda_inv", when(c.lambda, json!(square(&m.lambda_inv))));
     put("Lambda", when(c.lambda, json!(square(&m.lambda))));
     put(
@@ -294,12 +299,6 @@ pub fn opspace_entry<const M: usize>(
         "Lambda_eigenvectors",
         when(c.ellipsoid, json!(square(&m.lambda_eigenvectors))),
     );
-    put("norm_Lambda", when(c.spectrum, num(m.norm_lambda)));
-    put("kappa_Lambda", when(c.spectrum, num(m.kappa_lambda)));
-    put(
-        "mean_effective_inertia",
-        when(c.lambda, num(m.mean_effective_inertia)),
-    );
     put("Jbar", when(c.jbar, json!(n_by_m(&m.jbar))));
     put("N_T", when(c.jbar, json!(matrix_rows(&m.n_t))));
     put("p", when(c.jbar, json!(m.p.as_slice())));
@@ -309,27 +308,12 @@ pub fn opspace_entry<const M: usize>(
     put("E", when(c.accel, json!(rows_of_transpose(&m.et))));
     put("N0", when(c.accel, json!(m.n0.as_slice())));
     put("E0", when(c.accel, json!(rows_of_transpose(&m.e0t))));
-    put("norm_E0", when(c.accel, num(m.norm_e0)));
-    put("kappa_E0", when(c.accel, num(m.kappa_e0)));
-    put("sigma_min_E0", when(c.accel, num(m.sigma_e0[0])));
     put("Nv", when(c.velocity, json!(m.nv.as_slice())));
     put("Ev", when(c.velocity, json!(rows_of_transpose(&m.evt))));
-    put("norm_Ev", when(c.velocity, num(m.norm_ev)));
-    put("kappa_Ev", when(c.velocity, num(m.kappa_ev)));
-    put("a_min", when(c.polytope, num(m.a_min)));
-    put("a_min_v", when(c.polytope_velocity, num(m.a_min_v)));
-    put(
-        "manipulability",
-        when(c.manipulability, num(m.manipulability)),
-    );
     put(
         "manipulability_torque",
         when(c.manipulability, num(m.manipulability_torque)),
     );
-    for (k, name) in ["C1", "C2", "C3"].iter().enumerate() {
-        put(name, when(c.cost, num(m.cost_terms[k])));
-    }
-    put("C", when(c.cost, num(m.cost)));
 }
 
 /// The issue-2 keys of one configuration.

@@ -120,8 +120,8 @@ fn stats(ev: &Evaluator, eta: &[f64]) -> (Vec<MetricRow>, [f64; 3], [f64; 3]) {
         .computed_metrics()
         .into_iter()
         .map(|k| MetricRow {
-            metric: METRICS[k].0.to_string(),
-            unit: METRICS[k].1.to_string(),
+            metric: METRICS[k].name.to_string(),
+            unit: METRICS[k].unit.to_string(),
             mean: ws.mean[k],
             std_over_mean: ws.std_over_mean[k],
         })

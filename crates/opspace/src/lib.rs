@@ -20,3 +20,6 @@ pub use metrics::{
     evaluate, extremes_exact, Flags, Metrics, MAX_EXACT_FACETS, MAX_EXACT_SIGN_JOINTS,
 };
 pub use settings::{CostWeights, GravityBound, InvalidSetting, Norm, Request, Settings};
+
+mod table;
+pub use table::{metric, union, MetricDef, MetricId, METRICS, METRICS_REQUEST};

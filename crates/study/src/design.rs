@@ -784,13 +784,13 @@ impl Design {
                         .ok_or_else(|| bad("kind metric needs `metric`".into()))?;
                     let i = crate::METRICS
                         .iter()
-                        .position(|(m, _)| m == name)
+                        .position(|d| d.name == name)
                         .ok_or_else(|| {
                             bad(format!(
                                 "unknown metric `{name}` (expected one of {})",
                                 crate::METRICS
                                     .iter()
-                                    .map(|(m, _)| *m)
+                                    .map(|d| d.name)
                                     .collect::<Vec<_>>()
                                     .join(", ")
                             ))
@@ -802,7 +802,7 @@ impl Design {
                             metric: i,
                             statistic,
                         },
-                        crate::METRICS[i].1,
+                        crate::METRICS[i].unit,
                     )
                 }
             };
@@ -1317,7 +1317,7 @@ fn check_cost(f: &DesignFile) -> Result<(), (String, String)> {
         );
     }
     if let Some(u) = &c.uniformity {
-        if !crate::METRICS.iter().any(|(m, _)| *m == u.metric) {
+        if !crate::METRICS.iter().any(|d| d.name == u.metric) {
             return e(
                 "uniformity.metric",
                 format!("unknown metric `{}`", u.metric),

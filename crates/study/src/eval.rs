@@ -6,37 +6,16 @@
 use crate::design::{ConstrainedQuantity, Design, Sense};
 use crate::file::{Statistic, TaskKind};
 use artisan_analysis::robot::first_joint_is_vertical;
-pub use artisan_analysis::robot::metric_value;
 use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model, Scalar};
-use artisan_opspace::{evaluate, CostWeights, Metrics, Request, Settings};
+pub use artisan_opspace::METRICS;
+use artisan_opspace::{evaluate, union, CostWeights, MetricId, Metrics, Request, Settings};
 use artisan_workspace::{Domain, PointSet, Sampler, Weight};
 use nalgebra::Vector3;
 use num_dual::DualSVec64;
 use rayon::prelude::*;
 
-/// The workspace metrics a design study can integrate, with units (the order of
-/// [`metric_value`]: the integrator's table).
-pub const METRICS: [(&str, &str); 16] = artisan_analysis::robot::ROBOT_METRICS;
-
 /// Directions per forward-mode pass.
 pub const LANES: usize = 8;
-
-/// What the request for metric `k` needs.
-fn request_for(k: usize, r: &mut Request) {
-    match k {
-        0..=2 => {
-            r.lambda = true;
-            r.spectrum = true
-        }
-        3..=5 => r.accel = true,
-        6 | 7 => r.velocity = true,
-        8 => r.polytope = true,
-        9 => r.polytope_velocity = true,
-        10 => r.conditioning = true,
-        11 => r.manipulability = true,
-        _ => r.cost = true,
-    }
-}
 
 /// A scalar whose derivative part can be checked: a sample whose value is finite but whose
 /// derivative is not (a singular value's derivative where two coincide, √ at 0) keeps its
@@ -154,8 +133,9 @@ impl<'a> Evaluator<'a> {
             .collect();
         let mut needed = vec![false; METRICS.len()];
         // The κ halves of the terms that count (calibration of α, SPEC §4).
-        for (k, &w) in [1, 4, 7].iter().zip(&weights.w) {
-            needed[*k] = w != 0.0;
+        let kappas = [MetricId::KappaLambda, MetricId::KappaE0, MetricId::KappaEv];
+        for (k, &w) in kappas.iter().zip(&weights.w) {
+            needed[*k as usize] = w != 0.0;
         }
         for con in &design.constraints {
             if let ConstrainedQuantity::Metric { metric, .. } = con.quantity {
@@ -163,7 +143,7 @@ impl<'a> Evaluator<'a> {
             }
         }
         if let Some(u) = &c.uniformity {
-            if let Some(k) = METRICS.iter().position(|(m, _)| *m == u.metric) {
+            if let Some(k) = METRICS.iter().position(|d| d.name == u.metric) {
                 needed[k] = true;
             }
         }
@@ -173,9 +153,9 @@ impl<'a> Evaluator<'a> {
             conditioning: true,
             ..Request::cost(&weights)
         };
-        for (k, &n) in needed.iter().enumerate() {
+        for (d, &n) in METRICS.iter().zip(&needed) {
             if n {
-                request_for(k, &mut request);
+                request = union(request, d.needs);
             }
         }
         let band = Some((w.conditioning[0], w.conditioning[1]));
@@ -201,8 +181,8 @@ impl<'a> Evaluator<'a> {
     /// The same evaluator computing every metric of [`METRICS`] (for reports).
     pub fn with_all_metrics(mut self) -> Self {
         self.needed = vec![true; METRICS.len()];
-        for k in 0..METRICS.len() {
-            request_for(k, &mut self.request);
+        for d in &METRICS {
+            self.request = union(self.request, d.needs);
         }
         self
     }
@@ -320,7 +300,7 @@ impl<'a> Evaluator<'a> {
                     }
                     for (k2, &need) in self.needed.iter().enumerate() {
                         if need {
-                            a.add(k2, w, metric_value(&m, k2));
+                            a.add(k2, w, METRICS[k2].value(&m));
                         }
                     }
                 }
@@ -400,10 +380,7 @@ impl<'a> Evaluator<'a> {
         }
         if uniformity {
             if let Some(u) = &self.design.file.cost.uniformity {
-                let k = METRICS
-                    .iter()
-                    .position(|(m, _)| *m == u.metric)
-                    .unwrap_or(0);
+                let k = METRICS.iter().position(|d| d.name == u.metric).unwrap_or(0);
                 cost += ws.std_over_mean[k] * lit(u.weight);
             }
         }

@@ -18,7 +18,7 @@ pub use design::{
     Parameter, Sense, Slot, Step, Tube,
 };
 pub use error::StudyError;
-pub use eval::{metric_value, violation, Evaluator, Lane, Values, WorkspaceValues, LANES, METRICS};
+pub use eval::{violation, Evaluator, Lane, Values, WorkspaceValues, LANES, METRICS};
 pub use family::{CatalogueFile, CataloguePoint, Family, PowerLaw, SizedActuator};
 pub use file::*;
 pub use study::{

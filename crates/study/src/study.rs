@@ -178,7 +178,7 @@ pub fn calibrate(design: &Design) -> Result<Calibration, StudyError> {
     };
     let ev = Evaluator::new(design, None, unit)?;
     let ws = ev.workspace(&design.start());
-    let idx = |n: &str| METRICS.iter().position(|(m, _)| *m == n).unwrap_or(0);
+    let idx = |n: &str| METRICS.iter().position(|d| d.name == n).unwrap_or(0);
     let kappa = [
         ws.mean[idx("kappa_Lambda")],
         ws.mean[idx("kappa_E0")],
