@@ -13,14 +13,14 @@
 //! A position is common when every design has, there, a finite value of every compared
 //! metric and it is at least `min_radius` from the design's [`shoulder`].
 
-use crate::robot::{metric_value, robot_request};
+use crate::robot::robot_request;
 use crate::taskmap::{metric_index, reach_bound, reaching_configurations, TaskMapOptions};
 use artisan_dynamics::{forward_kinematics, Data, Model};
-use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
+use artisan_opspace::{evaluate, CostWeights, Metrics, Settings, METRICS};
 use rayon::prelude::*;
 
 /// The compared metrics (names of the integrator's table) and whether larger is better.
-pub const METRICS: [(&str, bool); 4] = [
+pub const COMPARED: [(&str, bool); 4] = [
     ("mean_effective_inertia", false),
     ("a_min", true),
     ("kappa_E0", false),
@@ -88,7 +88,7 @@ pub fn arm_frame(model: &Model, settings: &Settings) -> [f64; 3] {
     [s[0], p.y, s[2]]
 }
 
-/// Best, mean, worst of each of [`METRICS`] over the counted configurations that reach
+/// Best, mean, worst of each of [`COMPARED`] over the counted configurations that reach
 /// `target` (world, m); `None` for a metric without a finite value there.
 ///
 /// # Errors
@@ -101,7 +101,7 @@ pub fn position_summary(
     scratch: &mut (Data, Metrics<f64, 3>),
 ) -> artisan_workspace::Result<[Option<Summary>; 4]> {
     let fam = reaching_configurations::<3>(model, settings, [0, 1, 2], target, &options.task_map)?;
-    let idx = METRICS.map(|(name, _)| metric_index(name).expect("a metric of the table"));
+    let idx = COMPARED.map(|(name, _)| metric_index(name).expect("a metric of the table"));
     let kappa_j = metric_index("kappa_J").expect("a metric of the table");
     let qd = vec![0.0; model.nq()];
     let weights = CostWeights::default();
@@ -110,11 +110,11 @@ pub fn position_summary(
     for q in fam.configs() {
         let (data, m) = scratch;
         evaluate(model, data, m, settings, &weights, q, &qd, robot_request());
-        if m.flags.is_singular() || metric_value(m, kappa_j) * options.r_lo > 1.0 {
+        if m.flags.is_singular() || METRICS[kappa_j].value(m) * options.r_lo > 1.0 {
             continue;
         }
-        for (a, (&k, (_, larger))) in acc.iter_mut().zip(idx.iter().zip(METRICS)) {
-            let x = metric_value(m, k);
+        for (a, (&k, (_, larger))) in acc.iter_mut().zip(idx.iter().zip(COMPARED)) {
+            let x = METRICS[k].value(m);
             if !x.is_finite() {
                 continue;
             }
@@ -234,7 +234,7 @@ pub struct PositionRow {
 /// the mean effective inertia, of a_min (and its minimum), of κ(E0) (and its std/mean over
 /// positions), of κ(Λ).
 pub fn position_rows(c: &CommonPositions) -> Vec<PositionRow> {
-    // (label, unit, metric of METRICS, statistic over positions)
+    // (label, unit, metric of COMPARED, statistic over positions)
     type Stat = fn(&[f64]) -> f64;
     let mean: Stat = |v| v.iter().sum::<f64>() / v.len() as f64;
     let min: Stat = |v| v.iter().copied().fold(f64::INFINITY, f64::min);
@@ -361,7 +361,7 @@ mod tests {
     fn check_between(model: &Model, settings: &Settings, tolerance: f64) {
         let opts = PositionOptions::default();
         let (lo, hi) = model.limits();
-        let idx = METRICS.map(|(n, _)| metric_index(n).unwrap());
+        let idx = COMPARED.map(|(n, _)| metric_index(n).unwrap());
         let kappa_j = metric_index("kappa_J").unwrap();
         let mut scratch = (Data::new(model), Metrics::<f64, 3>::new(model));
         let mut data = Data::new(model);
@@ -390,13 +390,13 @@ mod tests {
                 &qd,
                 robot_request(),
             );
-            if m.flags.is_singular() || metric_value(&m, kappa_j) * opts.r_lo > 1.0 {
+            if m.flags.is_singular() || METRICS[kappa_j].value(&m) * opts.r_lo > 1.0 {
                 continue;
             }
             let sum =
                 position_summary(model, settings, [p.x, p.y, p.z], &opts, &mut scratch).unwrap();
-            for ((s, &i), (name, larger)) in sum.iter().zip(&idx).zip(METRICS) {
-                let v = metric_value(&m, i);
+            for ((s, &i), (name, larger)) in sum.iter().zip(&idx).zip(COMPARED) {
+                let v = METRICS[i].value(&m);
                 if !v.is_finite() {
                     continue;
                 }

@@ -25,7 +25,6 @@
 use crate::eval::{scalar_re, smooth, Acc, Evaluator, Lane, WorkspaceValues, METRICS};
 use crate::StudyError;
 use artisan_analysis::positions::{arm_frame, shoulder};
-use artisan_analysis::robot::metric_value;
 use artisan_analysis::taskmap::{reach_bound, reaching_configurations, TaskMapOptions};
 use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model};
 use artisan_opspace::{evaluate, Metrics};
@@ -252,7 +251,7 @@ impl Evaluator<'_> {
                         let mut values = vec![T::zero(); nv];
                         for (k, need) in self.needed.iter().enumerate() {
                             if *need {
-                                values[k] = metric_value(m, k);
+                                values[k] = METRICS[k].value(m);
                             }
                         }
                         values[nm..].copy_from_slice(&m.cost_terms);
