@@ -231,7 +231,7 @@ impl Evaluator<'_> {
                             self.request,
                         );
                         let miss: f64 = scalar_re((target - data.op_position).norm());
-                        if m.flags.is_singular() || !(miss < 1e-8) {
+                        if m.flags.is_singular() || miss.is_nan() || miss >= 1e-8 {
                             continue;
                         }
                         let mut w = task.limit_factor(q);
@@ -320,9 +320,9 @@ impl Evaluator<'_> {
                     }
                     forward_kinematics(model, &mut data, &q);
                     gravity(model, &mut data);
-                    for i in 0..n {
-                        let (sc, c0) = self.lse[i];
-                        s[i] += ((data.gravity[i].abs() - lit(c0)) / lit(sc)).exp();
+                    for ((si, &(sc, c0)), g) in s.iter_mut().zip(&self.lse).zip(data.gravity.iter())
+                    {
+                        *si += ((g.abs() - lit(c0)) / lit(sc)).exp();
                     }
                     (data, q, s)
                 },
