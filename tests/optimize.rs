@@ -335,7 +335,8 @@ fn malformed_design_files_name_key_and_line() {
 
 /// The fairness rules of the shipped study (robots/artisan4/design.toml), checked on the
 /// optimized design from the written URDF and actuator file alone: the PUMA's reach, the same
-/// load at the wrist point, the PUMA's torque budget, joint ranges no wider than the PUMA's.
+/// load at the wrist point, the PUMA's torque budget, the deflection limit, joint ranges no
+/// wider than the PUMA's.
 #[test]
 fn shipped_study_is_fair_to_the_puma_by_its_written_files() {
     use artisan_dynamics::{
@@ -352,6 +353,7 @@ fn shipped_study_is_fair_to_the_puma_by_its_written_files() {
     assert!(code == 0 || code == 1, "{err}");
     let d = RobotDescription::from_file(dir.path().join("robot.urdf")).unwrap();
     let table = ActuatorTable::from_file(dir.path().join("actuators.toml")).unwrap();
+    let table_entries = table.entries.clone();
     let model = d
         .build_model(&ChainOptions {
             tip: Some("wrist".into()),
@@ -376,6 +378,79 @@ fn shipped_study_is_fair_to_the_puma_by_its_written_files() {
     // Torque budget of the PUMA's joints 1-3.
     let sum: f64 = model.joints().iter().map(|j| j.actuator.peak_torque).sum();
     assert!(sum <= 373.4 * (1.0 + 1e-6), "sum of peak torques {sum}");
+    // Deflection of the wrist point under gravity and payload with the arm stretched
+    // horizontally (q = 0), at most 3 mm: an Euler-Bernoulli beam along the arm, integrated
+    // numerically, loaded by the written links' masses (each tube's weight spread along it,
+    // the rest of its link at the link's remaining centre of mass), plus each gear's twist
+    // under the gravity torque of the written model. The tube sections are the written
+    // parameters d2..d4 with the design file's wall, density and modulus; the gear
+    // stiffness is the written actuator file's.
+    let urdf_text = std::fs::read_to_string(dir.path().join("robot.urdf")).unwrap();
+    let param = |name: &str| -> f64 {
+        let at = urdf_text.find(&format!(" {name} = ")).unwrap() + name.len() + 4;
+        urdf_text[at..].split(' ').next().unwrap().parse().unwrap()
+    };
+    let (wall, density, modulus) = (0.003, 2700.0, 70e9);
+    let joint_x: Vec<f64> = data.bodies.iter().map(|b| b.translation.x).collect();
+    let x_of = |b: usize| joint_x[b];
+    // Tubes of links 2-4: from joint b's origin to the next joint (the wrist for link 4).
+    let ends = [x_of(1), x_of(2), x_of(3), wrist.x];
+    let tubes: Vec<(f64, f64, f64, f64)> = (0..3)
+        .map(|k| {
+            let d = param(&format!("d{}", k + 2));
+            let inner = d - 2.0 * wall;
+            let area = std::f64::consts::PI * (d * d - inner * inner) / 4.0;
+            let ei = modulus * std::f64::consts::PI * (d.powi(4) - inner.powi(4)) / 64.0;
+            (ends[k], ends[k + 1], density * area, ei)
+        })
+        .collect();
+    let g0 = model.gravity().norm();
+    // Point loads (x, N): each moving link's mass less its tube's, at the rest's centre.
+    let mut points = Vec::new();
+    for b in 1..model.nq() {
+        let m = model.bodies()[b].inertia.mass;
+        let c = data.bodies[b].com.x;
+        let (x0, x1, rho_a, _) = tubes[b - 1];
+        let mt = rho_a * (x1 - x0);
+        assert!(m > mt, "link {} lighter than its tube", b + 1);
+        points.push(((m * c - mt * 0.5 * (x0 + x1)) / (m - mt), (m - mt) * g0));
+    }
+    let moment = |x: f64| -> f64 {
+        let p: f64 = points.iter().map(|&(xp, f)| f * (xp - x).max(0.0)).sum();
+        let w: f64 = tubes
+            .iter()
+            .map(|&(x0, x1, rho_a, _)| {
+                let a = x0.max(x);
+                if x1 > a {
+                    rho_a * g0 * ((x1 - x).powi(2) - (a - x).powi(2)) / 2.0
+                } else {
+                    0.0
+                }
+            })
+            .sum();
+        p + w
+    };
+    let steps = 20000;
+    let mut bending = 0.0;
+    for &(x0, x1, _, ei) in &tubes {
+        let h = (x1 - x0) / steps as f64;
+        for i in 0..steps {
+            let x = x0 + (i as f64 + 0.5) * h;
+            bending += moment(x) * (wrist.x - x) / ei * h;
+        }
+    }
+    artisan_dynamics::gravity(&model, &mut data);
+    let mut twist = 0.0;
+    for (b, name) in [(1, "joint2"), (2, "joint3"), (3, "joint4")] {
+        let k = table_entries[name].torsional_stiffness.unwrap();
+        twist += data.gravity[b].abs() / k * (wrist.x - x_of(b));
+    }
+    let deflection = bending + twist;
+    println!("deflection {deflection:e} m (bending {bending:e}, gears {twist:e})");
+    assert!(
+        deflection <= 0.003 * (1.0 + 1e-6),
+        "deflection {deflection} m (bending {bending}, gears {twist})"
+    );
     // Joint ranges within the PUMA's: ±160°, −225°..45°, and 270° for each elbow.
     let deg = std::f64::consts::PI / 180.0;
     let j = model.joints();

@@ -7,13 +7,15 @@
 //! peak_torque = 97.6      # N·m, joint side
 //! max_speed = 1.92        # rad/s, joint side
 //! no_load_speed = 4.0     # optional, rad/s, joint side: τ(ω) = τ (1 − |ω|/ω0)
+//! torsional_stiffness = 2.5e4  # optional, N·m/rad, joint side (deflection checks only)
 //! ```
 
 use crate::error::{ErrorKind, ModelError};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// One joint's entry in an actuator file; every field is required except `no_load_speed`.
+/// One joint's entry in an actuator file; every field is required except `no_load_speed` and
+/// `torsional_stiffness`.
 #[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorSpec {
@@ -28,6 +30,10 @@ pub struct ActuatorSpec {
     /// No-load joint speed of a linear torque-speed line, rad/s (m/s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub no_load_speed: Option<f64>,
+    /// Torsional stiffness of the gear, joint side, N·m/rad (N/m): what a static deflection
+    /// check reads; the dynamics treat the joint as rigid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torsional_stiffness: Option<f64>,
 }
 
 /// A parsed actuator file: joint name → actuator.
@@ -96,6 +102,7 @@ impl ActuatorTable {
             ("peak_torque", a.peak_torque),
             ("max_speed", a.max_speed),
             ("no_load_speed", a.no_load_speed.unwrap_or(0.0)),
+            ("torsional_stiffness", a.torsional_stiffness.unwrap_or(0.0)),
         ];
         if let Some(&(field, value)) = fields
             .iter()
@@ -126,6 +133,11 @@ impl ActuatorTable {
         if let Some(w0) = a.no_load_speed {
             if !(w0.is_finite() && w0 > 0.0) {
                 return Err(bad("no_load_speed", w0, "must be finite and > 0"));
+            }
+        }
+        if let Some(k) = a.torsional_stiffness {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(bad("torsional_stiffness", k, "must be finite and > 0"));
             }
         }
         Ok(())

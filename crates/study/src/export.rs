@@ -109,6 +109,7 @@ impl Design {
     /// Actuator file (TOML) of design η, one table per active joint.
     pub fn actuator_toml(&self, eta: &[f64]) -> String {
         let parts = self.parts(eta);
+        let values = self.part_values(eta);
         let mut s = format!(
             "# Actuators of study `{}` (written by `artisan-design optimize`).\n",
             self.file.name
@@ -122,6 +123,16 @@ impl Design {
             );
             if let Some(w0) = a.no_load_speed {
                 let _ = writeln!(s, "no_load_speed = {w0:?}");
+            }
+            // The gear stiffness of a family actuator, as the deflection constraint used it.
+            let stiffness = self
+                .actuators
+                .iter()
+                .enumerate()
+                .find(|(_, c)| c.joint == i)
+                .and_then(|(k, c)| c.family.size(values.act_tau[k], values.act_g[k]).stiffness);
+            if let Some(k) = stiffness {
+                let _ = writeln!(s, "torsional_stiffness = {k:?}");
             }
         }
         s
