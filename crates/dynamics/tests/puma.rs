@@ -123,3 +123,52 @@ fn locking_the_wrist_carries_its_mass() {
         }
     }
 }
+
+/// `set_tip_frame` against a tool frame given in the URDF: a massless link fixed to link6 at
+/// an origin (xyz, rpy) is merged by the parser into the tip frame of a chain ending at it;
+/// setting the composed frame on the chain that ends at link6 gives the same tip frame, the
+/// same operational point and orientation, and the same Jacobian.
+#[test]
+fn set_tip_frame_matches_a_tool_link_fixed_in_the_urdf() {
+    let (xyz, rpy) = ([0.01, -0.02, 0.11], [0.3, -0.2, 0.5]);
+    let text = std::fs::read_to_string(robots().join("puma560/puma560.urdf")).unwrap();
+    let tool = format!(
+        r#"<link name="tool"/>
+  <joint name="tool_mount" type="fixed"><parent link="link6"/><child link="tool"/>
+    <origin xyz="{} {} {}" rpy="{} {} {}"/></joint>
+</robot>"#,
+        xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]
+    );
+    let with_tool = RobotDescription::from_urdf_str(&text.replace("</robot>", &tool)).unwrap();
+    let chain = |tip: &str| ChainOptions {
+        tip: Some(tip.into()),
+        ..Default::default()
+    };
+    let reference = with_tool.build_model(&chain("tool")).unwrap();
+    let mut model = with_tool.build_model(&chain("link6")).unwrap();
+    let (r6, t6) = model.tip_frame();
+    let r_tool = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).into_inner();
+    let (r, t) = (r6 * r_tool, r6 * nalgebra::Vector3::from(xyz) + t6);
+    model.set_tip_frame(r, t);
+    let (rr, tr) = reference.tip_frame();
+    assert!((model.tip_frame().0 - rr).amax() < 1e-15);
+    assert!((model.tip_frame().1 - tr).amax() < 1e-15);
+    let q = [0.3, -0.7, 0.9, 0.2, -0.4, 0.6];
+    let offset = nalgebra::Vector3::new(0.02, 0.03, -0.05);
+    let (mut data, mut data_ref) = (Data::new(&model), Data::new(&reference));
+    forward_kinematics(&model, &mut data, &q);
+    forward_kinematics(&reference, &mut data_ref, &q);
+    let (p, rot) = operational_frame(&model, &data, &offset);
+    let (p_ref, rot_ref) = operational_frame(&reference, &data_ref, &offset);
+    assert!((p - p_ref).amax() < 1e-14 && (rot - rot_ref).amax() < 1e-14);
+    jacobian(&model, &mut data, &offset);
+    jacobian(&reference, &mut data_ref, &offset);
+    assert!((&data.jacobian - &data_ref.jacobian).amax() < 1e-14);
+    // The tool frame is not the identity: without it the point moves.
+    let (p6, _) = operational_frame(
+        &with_tool.build_model(&chain("link6")).unwrap(),
+        &data,
+        &offset,
+    );
+    assert!((p6 - p_ref).norm() > 0.05);
+}
