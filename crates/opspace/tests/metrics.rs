@@ -1149,3 +1149,87 @@ fn small_singular_values_survive_a_huge_torque_ratio() {
         }
     }
 }
+
+/// uᵀ Λ u is twice the least kinetic energy with which the arm moves the point at the unit
+/// velocity u (Khatib): min ½ q̇ᵀ A q̇ subject to J q̇ = u is reached at q̇ = A⁻¹Jᵀ(J A⁻¹ Jᵀ)⁻¹u.
+/// That q̇ is solved here with nalgebra's LU from the dynamics' A and J, and its kinetic energy
+/// taken from the bodies' velocities (`kinetic_energy`, independent of the CRBA), so the test
+/// fails for any other quadratic form (1/(uᵀΛ⁻¹u), uᵀΛ⁻¹u, or Λ of another point).
+#[test]
+fn effective_inertia_is_twice_the_least_kinetic_energy_at_unit_point_velocity() {
+    let s = Settings::default();
+    let point = nalgebra::Vector3::from(s.point);
+    for (model, u) in [
+        (puma3(), &[0.3, 0.6, 0.45][..]),
+        (artisan(), &[0.4, 0.7, 0.35, 0.6]),
+        (skew(), &[0.2, 0.5, 0.8, 0.4]),
+    ] {
+        let q = mid_config(&model, u);
+        let n = model.nq();
+        let m = eval_request::<3>(&model, &q, &vec![0.0; n], &s, Request::lambda());
+        assert!(m.computed.lambda);
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &q);
+        crba(&model, &mut data);
+        jacobian(&model, &mut data, &point);
+        let a = data.mass_matrix.clone();
+        let j = data.jacobian.rows(0, 3).into_owned();
+        let ainv_jt = a.lu().solve(&j.transpose()).expect("A is invertible");
+        let lambda_inv = &j * &ainv_jt;
+        for dir in sphere(40) {
+            let f = lambda_inv
+                .clone()
+                .lu()
+                .solve(&DVector::from_column_slice(dir.as_slice()))
+                .expect("J has full rank");
+            let qd = &ainv_jt * f;
+            let moved = &j * &qd;
+            assert!((moved - DVector::from_column_slice(dir.as_slice())).amax() < 1e-9);
+            let energy = kinetic_energy(&model, &data, qd.as_slice());
+            let inertia = m.effective_inertia(&dir);
+            assert!(
+                (inertia - 2.0 * energy).abs() <= 1e-9 * inertia,
+                "u {dir:?}: uᵀΛu {inertia}, 2T {}",
+                2.0 * energy
+            );
+        }
+    }
+}
+
+/// The shape matrix S of the projected inertia ellipsoid against the ellipsoid itself: its
+/// support in an in-plane direction d, max over ‖u‖ ≤ 1 of dᵀ P Λ u, is √(dᵀ S d), here from
+/// 20 000 directions u spread over the sphere (within 1e-3 below, never above), and every
+/// projected point P Λ u lies inside {x : xᵀ S⁻¹ x ≤ 1}.
+#[test]
+fn ellipsoid_projection_is_the_shadow_of_the_inertia_ellipsoid() {
+    let s = Settings::default();
+    let model = artisan();
+    let q = mid_config(&model, &[0.4, 0.7, 0.35, 0.6]);
+    let m = eval_request::<3>(&model, &q, &[0.0; 4], &s, Request::lambda());
+    assert!(m.computed.lambda);
+    // Two orthonormal planes: the x-z plane and a tilted one.
+    let (c, t) = (0.6f64, 0.8f64);
+    for p in [
+        SMatrix::<f64, 2, 3>::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0),
+        SMatrix::<f64, 2, 3>::new(c, t, 0.0, -t * 0.28, c * 0.28, 0.96),
+    ] {
+        assert!((p * p.transpose() - Matrix2::identity()).amax() < 1e-12);
+        let shape = m.ellipsoid_projection(&p);
+        let inv = shape.try_inverse().expect("S is positive definite");
+        let shadow: Vec<_> = sphere(20_000).map(|u| p * (m.lambda * u)).collect();
+        for x in &shadow {
+            assert!(x.dot(&(inv * x)) <= 1.0 + 1e-9);
+        }
+        for k in 0..16 {
+            let a = std::f64::consts::PI * k as f64 / 16.0;
+            let d = nalgebra::Vector2::new(a.cos(), a.sin());
+            let support = shadow.iter().map(|x| d.dot(x)).fold(f64::MIN, f64::max);
+            let exact = d.dot(&(shape * d)).sqrt();
+            assert!(support <= exact * (1.0 + 1e-12), "d {d:?}");
+            assert!(
+                support >= exact * (1.0 - 1e-3),
+                "d {d:?}: {support} < {exact}"
+            );
+        }
+    }
+}
