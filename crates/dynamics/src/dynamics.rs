@@ -3,6 +3,7 @@
 
 use crate::data::{Data, Spatial};
 use crate::kinematics::{cross_motion, joint_motion};
+use crate::linalg::cholesky_factor;
 use crate::model::{Model, Scalar};
 use nalgebra::Vector3;
 
@@ -245,36 +246,17 @@ pub fn joint_moving_no_mass(model: &Model<f64>) -> Option<usize> {
 }
 
 /// Cholesky factorization A(q) = L Lᵀ of the mass matrix of the last [`crba`], into
-/// `data.mass_cholesky` (L, lower triangle) and `data.mass_cholesky_inv_diag` (1/L_ii).
+/// `data.mass_cholesky` (L, lower triangle) and `data.mass_cholesky_inv_diag` (1/L_ii), by
+/// [`cholesky_factor`].
 ///
 /// `Err(j)` names the first joint j (in q order) whose pivot is not > 0: A is not positive
 /// definite (a joint that moves no mass), and the factor is then not usable.
 pub fn cholesky<T: Scalar>(data: &mut Data<T>) -> Result<(), usize> {
     let n = data.mass_matrix.nrows();
-    let a = data.mass_matrix.as_slice();
-    let l = data.mass_cholesky.as_mut_slice();
-    let r = data.mass_cholesky_inv_diag.as_mut_slice();
-    // Column-major: element (i, j) at j * n + i.
-    for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            let ljk = l[k * n + j];
-            d -= ljk * ljk;
-        }
-        if !(d > T::zero() && d.is_finite()) {
-            return Err(j);
-        }
-        let ljj = d.sqrt();
-        let rj = T::one() / ljj;
-        l[j * n + j] = ljj;
-        r[j] = rj;
-        for i in j + 1..n {
-            let mut s = a[j * n + i];
-            for k in 0..j {
-                s -= l[k * n + i] * l[k * n + j];
-            }
-            l[j * n + i] = s * rj;
-        }
-    }
-    Ok(())
+    cholesky_factor(
+        data.mass_matrix.as_slice(),
+        n,
+        data.mass_cholesky.as_mut_slice(),
+        data.mass_cholesky_inv_diag.as_mut_slice(),
+    )
 }

@@ -564,6 +564,12 @@ fn spd_inverse_ldl<T: Scalar, const M: usize>(
 
 /// The columns of A = L D Lᵀ one pivot after the other: `l` (L below the diagonal), `w`
 /// (L_ik d_k) and 1/D; `None` when a pivot is not > 0 and finite.
+///
+/// The m×m factorization of this crate's inverses and certificates, apart from the workspace's
+/// general Cholesky (`artisan_dynamics::cholesky_factor`, run-time size, column-major slices,
+/// a square root per pivot) because it is on the hot path of Λ: measured, the 6×6 SPD inverse
+/// takes 47–49 ns through this LDLᵀ against 103–122 ns through the same Cholesky loops with
+/// A⁻¹ = L⁻ᵀL⁻¹ (min of 15 rounds of 2·10⁶ calls, release profile, this project's 2-core VM).
 #[inline(always)]
 fn ldl_columns<T: Scalar, const M: usize>(
     a: &SMatrix<T, M, M>,
