@@ -126,7 +126,7 @@ pub(super) fn polytope<T: Scalar, const M: usize>(
 fn support<T: Scalar, const M: usize>(
     dirs: &[SVector<T, M>],
     u: &SVector<T, M>,
-    torque: &dyn Fn(usize) -> T,
+    torque: &impl Fn(usize) -> T,
 ) -> T {
     dirs.iter()
         .enumerate()
@@ -148,7 +148,7 @@ fn min_over<T: Scalar>(values: impl Iterator<Item = T>) -> T {
 fn ball_radius<T: Scalar, const M: usize>(
     dirs: &[SVector<T, M>],
     scratch: &mut OMatrix<T, Dyn, Const<M>>,
-    torque: &dyn Fn(usize) -> T,
+    torque: &impl Fn(usize) -> T,
 ) -> T {
     for (i, d) in dirs.iter().enumerate() {
         for a in 0..M {
