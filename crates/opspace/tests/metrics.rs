@@ -817,7 +817,8 @@ const Q3_STRETCHED: f64 = -1.523_959_421_313_520_6;
 
 /// A singularity threshold below what the Gram route resolves is refused by `validate`; used
 /// anyway (straight into `evaluate`), a numerically singular Λ⁻¹ near the stretched elbow is
-/// flagged instead of giving Λ negative eigenvalues (‖Λ‖ = −1.4e17 and a negative cost before).
+/// flagged instead of giving Λ negative eigenvalues (inverting it there reads ‖Λ‖ = −1.4e17 and
+/// a negative cost).
 #[test]
 fn numerically_singular_lambda_is_flagged() {
     for r in [0.0, 1e-8] {
@@ -853,7 +854,7 @@ fn numerically_singular_lambda_is_flagged() {
 
 /// Near the stretched elbow at the lowest accepted threshold E0's smallest singular value is
 /// below resolution while every N0_i > 0: κ(E0) = ∞ is flagged, and with α₂ = 0 the cost term
-/// C2 = 1/‖E0‖ stays finite (it was 0·∞ = NaN).
+/// C2 = 1/‖E0‖ stays finite (α₂ κ(E0) taken as 0·∞ would be NaN).
 #[test]
 fn unresolved_e0_is_flagged_and_a_zero_alpha_ignores_it() {
     let model = puma3();
@@ -882,7 +883,8 @@ fn unresolved_e0_is_flagged_and_a_zero_alpha_ignores_it() {
 }
 
 /// A one-row task (M = 1): the zonotope is the interval c ± Σ τᵢ|E₁ᵢ|, so
-/// a_min = Σ τᵢ|E₁ᵢ| − |E g| (no facet normals to enumerate; a_min was 0 with cannot_hold).
+/// a_min = Σ τᵢ|E₁ᵢ| − |E g| (no facet normals to enumerate; an empty minimum would read 0,
+/// with cannot_hold).
 #[test]
 fn one_row_task_a_min_is_the_interval_radius() {
     let model = load("planar2r/planar2r_horizontal.urdf", "tip", &[]);
@@ -938,7 +940,7 @@ fn dual_eigenvalues_are_finite_at_a_double_eigenvalue() {
 /// the 6-D PUMA (κ(E0) up to ~1e4 there) and of the ARTISAN-like arm (where many configurations
 /// have only two joints with torque left at speed, the two-column path): every nonzero σᵢ within
 /// 64 ε σ_max of the SVD's, i.e. κ to 64 ε κ, as a backward-stable SVD gives. The Gram route
-/// alone was off by O(ε κ²) (1.6e-8 relative at κ = 1.1e4).
+/// alone is off by O(ε κ²) (1.6e-8 relative at κ = 1.1e4) and fails it.
 #[test]
 fn acceleration_singular_values_match_an_svd() {
     let puma = load("puma560/puma560.urdf", "link6", &[]);
