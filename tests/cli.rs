@@ -5,6 +5,8 @@
 //! masses in the header of `robots/test/branched.urdf`, and the PUMA 560 values of
 //! `../shared/reference/puma560-values.md` (computed by an independent rigid-body library).
 
+use artisan_analysis::results::{AnalyzeResult, MetricsOutput};
+use artisan_opspace::{MetricId, METRICS};
 use serde::Deserialize;
 use serde_json::{json, Value};
 use std::collections::BTreeSet;
@@ -822,6 +824,11 @@ fn analyze_writes_json_identical_for_any_thread_count() {
     let w1 = v["cost_weights"]["w"][0].as_f64().unwrap();
     assert!((w1 * c1["mean"].as_f64().unwrap() - 1.0).abs() < 1e-9);
     assert!(v["stats"]["mean_weight"].as_f64().unwrap() <= 1.0);
+    // The typed result reads the file back whole.
+    let typed: AnalyzeResult = serde_json::from_str(&a).unwrap();
+    assert_eq!(serde_json::to_value(&typed).unwrap(), v);
+    assert_eq!(typed.stats.metrics.len(), METRICS.len());
+    assert_eq!(typed.units["a_min"], "m/s²");
 }
 
 #[test]
@@ -1730,6 +1737,15 @@ fn a_huge_torque_ratio_keeps_sigma_min_of_e0() {
     );
     assert_eq!(c["flags"]["e0_rank_deficient"], json!(false));
     assert!(c["kappa_E0"].is_number());
+    // The typed result reads the output back whole.
+    let typed: MetricsOutput = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(serde_json::to_value(&typed).unwrap(), v);
+    let o = typed.configs[0].opspace.as_ref().unwrap();
+    assert!(o.metrics.get(MetricId::SigmaMinE0).unwrap() > 1.0);
+    assert!(!o.flags.e0_rank_deficient && !typed.partial);
+    // Without --all there are no operational-space keys.
+    let plain: MetricsOutput = serde_json::from_value(run_json(&args[..args.len() - 2])).unwrap();
+    assert!(plain.configs[0].opspace.is_none());
 }
 
 /// Ctrl-C while a large file loads exits at once with 130.

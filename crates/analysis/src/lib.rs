@@ -8,10 +8,12 @@
 //!   the calibration of the cost weights ([`robot::calibrated_weights`]).
 //! * [`taskmap`]: the metrics over a plane of operational-point positions, with every
 //!   configuration that reaches each position (inverse kinematics, self-motion).
+//! * [`results`]: the typed results of `metrics`, `analyze` and `compare`, as written to JSON.
 //!
 //! Errors are those of the integrator ([`artisan_workspace::Error`]).
 
 #![warn(missing_docs)]
 
+pub mod results;
 pub mod robot;
 pub mod taskmap;

@@ -5,6 +5,7 @@ use crate::robot::{
     bad_input, check_chain_size, input_error, parse_list, require_torques, Numbers, RobotArgs,
 };
 use anyhow::Result;
+use artisan_analysis::results::{metric_units, AnalyzeResult, JointBox};
 use artisan_analysis::robot::{
     calibrated_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
 };
@@ -13,7 +14,6 @@ use artisan_opspace::{CostWeights, Settings, METRICS};
 use artisan_workspace::{integrate, Domain, Options, Sampler, Stats, Weight};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -338,22 +338,26 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         for m in &mut stats.metrics {
             m.quantiles.truncate(2);
         }
-        let out = json!({
-            "robot": model.name(),
-            "tip": model.tip_link(),
-            "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
-            "task": format!("{:?}", args.task).to_lowercase(),
-            "settings": plan.settings,
-            "cost_weights": settings_weights,
-            "cost_weights_calibrated": calibrated,
-            "cost_terms_switched_off": switched_off,
-            "weight": plan.weight,
-            "task_region": plan.region,
-            "domain": {"lower": plan.domain.lower(), "upper": plan.domain.upper()},
-            "units": METRICS.iter().map(|d| (d.name.to_string(), json!(d.unit))).collect::<serde_json::Map<_, _>>(),
-            "stats": stats,
-        });
-        let text = serde_json::to_string_pretty(&out)?;
+        let out = AnalyzeResult {
+            robot: model.name().to_string(),
+            tip: model.tip_link().to_string(),
+            joints: model.joints().iter().map(|j| j.name.clone()).collect(),
+            task: format!("{:?}", args.task).to_lowercase(),
+            settings: plan.settings.clone(),
+            cost_weights: settings_weights,
+            cost_weights_calibrated: calibrated,
+            cost_terms_switched_off: switched_off.iter().map(|s| s.to_string()).collect(),
+            weight: plan.weight.clone(),
+            task_region: plan.region,
+            domain: JointBox {
+                lower: plan.domain.lower().to_vec(),
+                upper: plan.domain.upper().to_vec(),
+            },
+            units: metric_units(),
+            stats,
+        };
+        // Through a `Value`: its keys are sorted at every level.
+        let text = serde_json::to_string_pretty(&serde_json::to_value(&out)?)?;
         crate::output::write_atomic(path, (text + "\n").as_bytes())?;
         eprintln!("wrote {}", path.display());
     }

@@ -3,8 +3,9 @@
 use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
 use crate::robot::{bad_input, input_error, InputError};
 use anyhow::Result;
+use artisan_analysis::results::COMPARISON_ROWS;
 use artisan_dynamics::{ActuatorTable, ChainOptions, Inertia, Model, RobotDescription};
-use artisan_opspace::{metric, CostWeights, Settings};
+use artisan_opspace::{CostWeights, Settings};
 use artisan_workspace::Stats;
 use clap::Args;
 use nalgebra::{Matrix3, Vector3};
@@ -172,55 +173,6 @@ pub fn spec_model(spec: &DesignSpec) -> Result<Model> {
     Ok(layout.model(&parts))
 }
 
-/// A statistic of a metric in the comparison: label, metric (its unit from the table),
-/// statistic.
-type Row = (
-    &'static str,
-    &'static str,
-    fn(&artisan_workspace::MetricStats) -> f64,
-);
-
-/// The comparison's rows (SPEC §7).
-const ROWS: [Row; 6] = [
-    (
-        "mean effective inertia, mean",
-        "mean_effective_inertia",
-        |m| m.mean,
-    ),
-    ("a_min, mean", "a_min", |m| m.mean),
-    ("a_min, minimum", "a_min", |m| m.min),
-    ("kappa_E0, mean", "kappa_E0", |m| m.mean),
-    ("kappa_E0, std/mean", "kappa_E0", |m| m.cv),
-    ("kappa_Lambda, mean", "kappa_Lambda", |m| m.mean),
-];
-
-/// One design's values of the comparison rows (as `result.json` stores them).
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-pub struct ComparisonRow {
-    /// Design name.
-    pub name: String,
-    /// Row labels.
-    pub labels: Vec<String>,
-    /// Values in the order of the labels.
-    pub values: Vec<f64>,
-}
-
-/// The comparison values of each design.
-pub fn comparison_rows(names: &[String], stats: &[Stats]) -> Vec<ComparisonRow> {
-    names
-        .iter()
-        .zip(stats)
-        .map(|(n, st)| ComparisonRow {
-            name: n.clone(),
-            labels: ROWS.iter().map(|r| r.0.to_string()).collect(),
-            values: ROWS
-                .iter()
-                .map(|&(_, m, f)| st.metric(m).map_or(f64::NAN, f))
-                .collect(),
-        })
-        .collect()
-}
-
 /// The comparison table: per design the metrics of SPEC §7 and their ratios to the first.
 pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
     use std::fmt::Write as _;
@@ -235,12 +187,12 @@ pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
         let _ = write!(s, " {ratio_head:>12}");
     }
     let _ = writeln!(s);
-    for &(label, m, f) in &ROWS {
-        let unit = metric(m).map_or("", |d| d.unit);
-        let _ = write!(s, "{label:<30} {unit:>6}");
+    for &(label, id, f) in &COMPARISON_ROWS {
+        let d = id.def();
+        let _ = write!(s, "{label:<30} {:>6}", d.unit);
         let vals: Vec<f64> = stats
             .iter()
-            .map(|st| st.metric(m).map_or(f64::NAN, f))
+            .map(|st| st.metric(d.name).map_or(f64::NAN, f))
             .collect();
         for v in &vals {
             let _ = write!(s, " {v:>14.5}");
@@ -253,9 +205,9 @@ pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
     // The error estimate of the means: one standard error from the independent scrambles.
     let _ = write!(s, "{:<37}", "largest standard error of a mean");
     for st in stats {
-        let e = ROWS
+        let e = COMPARISON_ROWS
             .iter()
-            .filter_map(|&(_, m, _)| st.metric(m))
+            .filter_map(|&(_, id, _)| st.metric(id.def().name))
             .filter_map(|m| m.error.map(|e| e / m.mean.abs()))
             .fold(0.0, f64::max);
         let _ = write!(s, " {:>13.2}%", 100.0 * e);

@@ -2,11 +2,11 @@
 //! into the trade-off front between the three ratios of SPEC §7 (mean effective inertia,
 //! minimum available acceleration, κ(E0)) to the first baseline.
 
-use crate::compare::ComparisonRow;
 use crate::optimize::SweepPoint;
 use crate::output::write_atomic;
 use crate::robot::InputError;
 use anyhow::Result;
+use artisan_analysis::results::ComparisonRow;
 use clap::Args;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;

@@ -5,6 +5,7 @@ use crate::robot::{
     RobotArgs,
 };
 use anyhow::Result;
+use artisan_analysis::results::{ConfigurationResult, MetricValues, OpspaceResult};
 use artisan_dynamics::{
     coriolis_centrifugal, crba, forward_kinematics, gravity, jacobian, jdot_qd, Data, Model,
 };
@@ -13,7 +14,6 @@ use artisan_opspace::{
 };
 use clap::{Args, ValueEnum};
 use nalgebra::Vector3;
-use serde_json::{json, Map, Value};
 use std::path::PathBuf;
 
 /// What the operational point controls.
@@ -174,24 +174,6 @@ fn matrix_rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
     m.row_iter().map(|r| r.iter().copied().collect()).collect()
 }
 
-/// A finite number, or null (a non-finite value is always explained by `"singular"`).
-/// Whether a JSON value built from numbers holds no null (serde_json writes ±∞ and NaN as null).
-fn finite_json(v: &Value) -> bool {
-    match v {
-        Value::Null => false,
-        Value::Array(a) => a.iter().all(finite_json),
-        _ => true,
-    }
-}
-
-fn num(x: f64) -> Value {
-    if x.is_finite() {
-        json!(x)
-    } else {
-        Value::Null
-    }
-}
-
 /// The SPEC's m×n matrix whose n×m transpose is stored.
 fn rows_of_transpose<const M: usize>(
     t: &nalgebra::OMatrix<f64, nalgebra::Dyn, nalgebra::Const<M>>,
@@ -264,59 +246,45 @@ pub fn flag_reason<const M: usize>(m: &Metrics<f64, M>, settings: &Settings) -> 
     (!reasons.is_empty()).then(|| reasons.join("; "))
 }
 
-/// The operational-space keys (issue 3) of one configuration.
+/// The operational-space quantities of one configuration (`None` where not computed).
 pub fn opspace_entry<const M: usize>(
     model: &Model,
     data: &mut Data,
     m: &mut Metrics<f64, M>,
     (settings, weights): (&Settings, &CostWeights),
     (q, qd): (&[f64], &[f64]),
-    e: &mut Map<String, Value>,
-) {
+) -> OpspaceResult {
     evaluate(model, data, m, settings, weights, q, qd, Request::all());
     let c = m.computed;
-    let mut put = |k: &str, v: Value| {
-        e.insert(k.into(), v);
-    };
-    put(
-        "singular",
-        flag_reason(m, settings).map_or(Value::Null, Value::from),
-    );
-    put("flags", json!(m.flags));
-    let when = |ok: bool, v: Value| if ok { v } else { Value::Null };
-    // Every metric of the table (the keys are written sorted, wherever they are put).
-    for d in &METRICS {
-        put(d.name, when(d.computed(&c), num(d.value(m))));
+    let m = &*m;
+    OpspaceResult {
+        singular: flag_reason(m, settings),
+        flags: m.flags,
+        metrics: MetricValues(std::array::from_fn(|k| {
+            let d = &METRICS[k];
+            d.computed(&c).then(|| d.value(m))
+        })),
+        conditioning: c.conditioning.then_some(m.conditioning),
+        lambda_inv: c.lambda.then(|| square(&m.lambda_inv)),
+        lambda: c.lambda.then(|| square(&m.lambda)),
+        lambda_eigenvalues: c.spectrum.then(|| m.lambda_eigenvalues.as_slice().to_vec()),
+        lambda_eigenvectors: c.ellipsoid.then(|| square(&m.lambda_eigenvectors)),
+        jbar: c.jbar.then(|| n_by_m(&m.jbar)),
+        n_t: c.jbar.then(|| matrix_rows(&m.n_t)),
+        p: c.jbar.then(|| m.p.as_slice().to_vec()),
+        gbar: c.jbar.then(|| m.gbar.as_slice().to_vec()),
+        mu: c.mu.then(|| m.mu.as_slice().to_vec()),
+        bbar: c.mu.then(|| m.bbar.as_slice().to_vec()),
+        e: c.accel.then(|| rows_of_transpose(&m.et)),
+        n0: c.accel.then(|| m.n0.as_slice().to_vec()),
+        e0: c.accel.then(|| rows_of_transpose(&m.e0t)),
+        nv: c.velocity.then(|| m.nv.as_slice().to_vec()),
+        ev: c.velocity.then(|| rows_of_transpose(&m.evt)),
+        manipulability_torque: c.manipulability.then_some(m.manipulability_torque),
     }
-    put("conditioning", when(c.conditioning, num(m.conditioning)));
-    put("Lambda_inv", when(c.lambda, json!(square(&m.lambda_inv))));
-    put("Lambda", when(c.lambda, json!(square(&m.lambda))));
-    put(
-        "Lambda_eigenvalues",
-        when(c.spectrum, json!(m.lambda_eigenvalues.as_slice())),
-    );
-    put(
-        "Lambda_eigenvectors",
-        when(c.ellipsoid, json!(square(&m.lambda_eigenvectors))),
-    );
-    put("Jbar", when(c.jbar, json!(n_by_m(&m.jbar))));
-    put("N_T", when(c.jbar, json!(matrix_rows(&m.n_t))));
-    put("p", when(c.jbar, json!(m.p.as_slice())));
-    put("gbar", when(c.jbar, json!(m.gbar.as_slice())));
-    put("mu", when(c.mu, json!(m.mu.as_slice())));
-    put("bbar", when(c.mu, json!(m.bbar.as_slice())));
-    put("E", when(c.accel, json!(rows_of_transpose(&m.et))));
-    put("N0", when(c.accel, json!(m.n0.as_slice())));
-    put("E0", when(c.accel, json!(rows_of_transpose(&m.e0t))));
-    put("Nv", when(c.velocity, json!(m.nv.as_slice())));
-    put("Ev", when(c.velocity, json!(rows_of_transpose(&m.evt))));
-    put(
-        "manipulability_torque",
-        when(c.manipulability, num(m.manipulability_torque)),
-    );
 }
 
-/// The issue-2 keys of one configuration.
+/// The kinematic and dynamic quantities of one configuration (no operational-space keys).
 pub fn dynamics_entry(
     model: &Model,
     data: &mut Data,
@@ -324,7 +292,7 @@ pub fn dynamics_entry(
     qd: &[f64],
     point: &Vector3<f64>,
     m: usize,
-) -> Map<String, Value> {
+) -> ConfigurationResult {
     forward_kinematics(model, data, q);
     jacobian(model, data, point);
     crba(model, data);
@@ -332,23 +300,21 @@ pub fn dynamics_entry(
     coriolis_centrifugal(model, data, qd);
     let jdqd = jdot_qd(model, data, qd, point);
     let j = data.jacobian.rows(0, m).into_owned();
-    let mut e = Map::new();
-    e.insert("q".into(), json!(q));
-    e.insert("qd".into(), json!(qd));
-    e.insert("position".into(), json!(data.op_position.as_slice()));
-    e.insert(
-        "J".into(),
-        json!(matrix_rows(&nalgebra::DMatrix::from_iterator(
+    ConfigurationResult {
+        q: q.to_vec(),
+        qd: qd.to_vec(),
+        position: data.op_position.as_slice().to_vec(),
+        j: matrix_rows(&nalgebra::DMatrix::from_iterator(
             m,
             model.nq(),
-            j.iter().copied()
-        ))),
-    );
-    e.insert("Jdot_qd".into(), json!(&jdqd.as_slice()[..m]));
-    e.insert("A".into(), json!(matrix_rows(&data.mass_matrix)));
-    e.insert("g".into(), json!(data.gravity.as_slice()));
-    e.insert("b".into(), json!(data.coriolis.as_slice()));
-    e
+            j.iter().copied(),
+        )),
+        jdot_qd: jdqd.as_slice()[..m].to_vec(),
+        a: matrix_rows(&data.mass_matrix),
+        g: data.gravity.as_slice().to_vec(),
+        b: data.coriolis.as_slice().to_vec(),
+        opspace: None,
+    }
 }
 
 /// Runs `metrics`; returns whether every configuration was computed (not interrupted).
@@ -425,14 +391,11 @@ pub fn run(args: &MetricsArgs) -> Result<bool> {
                m3: &mut Metrics<f64, 3>,
                m6: &mut Metrics<f64, 6>,
                data: &mut Data|
-     -> Result<Value> {
+     -> Result<ConfigurationResult> {
         let mut e = dynamics_entry(&model, data, q, qd, &point, task.dim());
         // JSON has no infinity: a quantity that overflows at an absurd q̇ would print as a
         // null nothing explains.
-        let overflowed: Vec<&str> = ["position", "J", "Jdot_qd", "A", "g", "b"]
-            .into_iter()
-            .filter(|key| !finite_json(&e[*key]))
-            .collect();
+        let overflowed = e.non_finite();
         if !overflowed.is_empty() {
             return bad_input(format!(
                 "configuration {k}: {} not finite (q̇ or q too large to represent?)",
@@ -440,19 +403,15 @@ pub fn run(args: &MetricsArgs) -> Result<bool> {
             ));
         }
         if all {
-            match task {
-                Task::Position => {
-                    opspace_entry(&model, data, m3, (&settings, &weights), (q, qd), &mut e)
-                }
-                Task::Pose => {
-                    opspace_entry(&model, data, m6, (&settings, &weights), (q, qd), &mut e)
-                }
-            }
+            e.opspace = Some(match task {
+                Task::Position => opspace_entry(&model, data, m3, (&settings, &weights), (q, qd)),
+                Task::Pose => opspace_entry(&model, data, m6, (&settings, &weights), (q, qd)),
+            });
         }
-        Ok(Value::Object(e))
+        Ok(e)
     };
-    // Streamed as computed (the keys in serde_json's sorted order: configs, joints,
-    // partial), so that an interrupted run ends its output at once.
+    // A `MetricsOutput` streamed as computed (the keys in serde_json's sorted order: configs,
+    // joints, partial), so that an interrupted run ends its output at once.
     use std::io::Write as _;
     let stdout = std::io::stdout();
     let mut w = std::io::BufWriter::new(stdout.lock());
@@ -477,6 +436,8 @@ pub fn run(args: &MetricsArgs) -> Result<bool> {
             };
             w.write_all(if k == 0 { b"{\"configs\":[" } else { b"," })
                 .map_err(io)?;
+            // Through a `Value`: its keys are sorted.
+            let e = serde_json::to_value(&e)?;
             serde_json::to_writer(&mut w, &e).map_err(|e| io(e.into()))?;
             done += 1;
         }

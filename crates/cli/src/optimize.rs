@@ -3,6 +3,7 @@
 use crate::output::write_atomic;
 use crate::robot::InputError;
 use anyhow::Result;
+use artisan_analysis::results::ComparisonRow;
 use artisan_opspace::CostWeights;
 use artisan_study::{
     calibrate, run_study, Calibration, Checkpoint, Design, Evaluator, IterationRow, StudyResult,
@@ -108,7 +109,7 @@ struct OptimizeReport<'a> {
     cost_terms_after: [f64; 3],
     infinite_share_after: [f64; 3],
     /// The comparison with the baselines (SPEC §7 (a)), one row per design.
-    comparison: Vec<crate::compare::ComparisonRow>,
+    comparison: Vec<ComparisonRow>,
     /// The sweep point this run is (with `--sweep-index`).
     #[serde(skip_serializing_if = "Option::is_none")]
     sweep: Option<SweepPoint>,
@@ -435,9 +436,10 @@ fn compare_and_report(
     ev: &Evaluator,
     weights: CostWeights,
     out: &Path,
-) -> Result<(String, Vec<crate::compare::ComparisonRow>)> {
-    use crate::compare::{comparison_rows, comparison_table, spec_model, DesignSpec};
+) -> Result<(String, Vec<ComparisonRow>)> {
+    use crate::compare::{comparison_table, spec_model, DesignSpec};
     use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
+    use artisan_analysis::results::comparison_rows;
     use artisan_report::{optimization_figure, OptimizationHistory, StepHistory};
     let dir = design
         .path

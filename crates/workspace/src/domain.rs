@@ -20,7 +20,7 @@ pub struct Domain {
 }
 
 /// A dimension held at a fixed value instead of being sampled.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct DroppedDim {
     /// Index of the dimension in the domain (0-based).
     pub index: usize,

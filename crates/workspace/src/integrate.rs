@@ -4,7 +4,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::accum::{Moments, Sketch, Sum, WeightScale};
 use crate::domain::{Domain, DroppedDim};
@@ -84,7 +84,7 @@ impl std::fmt::Debug for Options<'_> {
 }
 
 /// How [`MetricStats::error`] was obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ErrorMethod {
     /// No estimate (Sobol with one replicate, Gauss-Legendre without the extra pass, or too
     /// few samples).
@@ -107,34 +107,42 @@ pub enum ErrorMethod {
 }
 
 /// A weighted quantile of one metric.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Quantile {
     /// Level in `[0, 1]`.
     pub p: f64,
     /// Value (unit of the metric), within relative error [`Stats::quantile_accuracy`] of the
     /// weighted lower `p`-quantile of the samples.
+    #[serde(deserialize_with = "nan_if_null")]
     pub value: f64,
 }
 
 /// Statistics of one metric `C` over the samples with `w > 0` (unit of the metric unless
 /// said otherwise). NaN when no sample has `w > 0` (only possible for a partial result).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A non-finite value is written as JSON `null`, and read back as NaN.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MetricStats {
     /// Name from [`Integrand::metric_names`].
     pub name: String,
     /// Weighted mean `∫ C w dq / ∫ w dq` (estimated by `Σ a_j C_j / Σ a_j`, `a_j` = point
     /// weight times `w(q_j)`).
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean: f64,
     /// Smallest value over the samples with `w > 0`.
+    #[serde(deserialize_with = "nan_if_null")]
     pub min: f64,
     /// Largest value over the samples with `w > 0`.
+    #[serde(deserialize_with = "nan_if_null")]
     pub max: f64,
     /// Weighted standard deviation over the workspace, `√(∫ (C − mean)² w dq / ∫ w dq)`
     /// (spread of the metric, not the error of the mean).
+    #[serde(deserialize_with = "nan_if_null")]
     pub std: f64,
     /// Coefficient of variation `std / |mean|` (dimensionless).
+    #[serde(deserialize_with = "nan_if_null")]
     pub cv: f64,
     /// Weighted median (see [`Quantile::value`] for its accuracy).
+    #[serde(deserialize_with = "nan_if_null")]
     pub median: f64,
     /// The weighted quantiles asked for in [`Options::quantiles`], in that order.
     pub quantiles: Vec<Quantile>,
@@ -149,7 +157,7 @@ pub struct MetricStats {
 }
 
 /// Result of [`integrate`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Stats {
     /// One entry per metric, in the integrand's order.
     pub metrics: Vec<MetricStats>,
@@ -158,6 +166,7 @@ pub struct Stats {
     /// Measure of the free sub-box, `Π (upper_i − lower_i)` over free dimensions.
     pub volume: f64,
     /// `total_weight / volume`: the weighted fraction of the box (dimensionless).
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean_weight: f64,
     /// Samples requested in the main pass (`K · n`, or `order^d`).
     pub n_requested: u64,
@@ -194,6 +203,11 @@ pub struct Stats {
     pub error_method: ErrorMethod,
     /// Relative accuracy `α` of the quantiles.
     pub quantile_accuracy: f64,
+}
+
+/// A number written by serde_json, where `null` stands for a value that was not finite.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    Option::<f64>::deserialize(d).map(|x| x.unwrap_or(f64::NAN))
 }
 
 impl Stats {
