@@ -149,19 +149,46 @@ pub fn first_joint_is_vertical(model: &Model) -> bool {
     axis.cross(g).norm() <= 1e-12 * g.norm()
 }
 
-/// The joint box of `model` from its limits (a continuous joint gets [−π, π]), with the
+/// Whether a joint with these limits is continuous (a limit is not finite).
+pub fn is_continuous(lower: f64, upper: f64) -> bool {
+    !lower.is_finite() || !upper.is_finite()
+}
+
+/// The range a joint is sampled and solved over: its limits, or [−π, π] for a continuous
+/// joint.
+pub fn joint_range(lower: f64, upper: f64) -> [f64; 2] {
+    let pi = std::f64::consts::PI;
+    if is_continuous(lower, upper) {
+        [-pi, pi]
+    } else {
+        [lower, upper]
+    }
+}
+
+/// The [`joint_range`]s of every joint of `model`, as lower and upper bounds.
+pub fn joint_ranges(model: &Model) -> (Vec<f64>, Vec<f64>) {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            let [l, h] = joint_range(j.lower, j.upper);
+            (l, h)
+        })
+        .unzip()
+}
+
+/// The value of a joint that is held rather than sampled (a vertical first joint, the plane
+/// of a task map): 0, or the nearest end of its range.
+pub fn rest_value(lower: f64, upper: f64) -> f64 {
+    0.0f64.clamp(lower, upper)
+}
+
+/// The joint box of `model` from its [`joint_range`]s, with the
 /// first joint integrated out (held at 0, or its nearest limit) when it is vertical and
 /// `drop_vertical` is set. A joint whose lower and upper limits are equal cannot move: it is
 /// held at that value (a fixed dimension), as if locked.
 pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
-    let pi = std::f64::consts::PI;
-    let (mut lo, mut hi) = model.limits();
-    for (l, h) in lo.iter_mut().zip(hi.iter_mut()) {
-        if !l.is_finite() || !h.is_finite() {
-            *l = -pi;
-            *h = pi;
-        }
-    }
+    let (lo, hi) = joint_ranges(model);
     let pinned: Vec<usize> = (0..lo.len()).filter(|&i| lo[i] == hi[i]).collect();
     let widened: Vec<f64> = (0..hi.len())
         .map(|i| if lo[i] == hi[i] { lo[i] + 1.0 } else { hi[i] })
@@ -171,7 +198,7 @@ pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
         d = d.fix(i, lo[i])?;
     }
     if drop_vertical && first_joint_is_vertical(model) && !pinned.contains(&0) {
-        d = d.fix(0, 0.0f64.clamp(lo[0], hi[0]))?;
+        d = d.fix(0, rest_value(lo[0], hi[0]))?;
     }
     Ok(d)
 }

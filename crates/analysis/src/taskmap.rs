@@ -41,7 +41,7 @@
 
 #![allow(clippy::needless_range_loop)] // dense linear algebra reads clearer with indices
 
-use crate::robot::{robot_request, write_metrics};
+use crate::robot::{is_continuous, joint_ranges, rest_value, robot_request, write_metrics};
 use artisan_dynamics::{forward_kinematics, jacobian, Data, JointKind, Model};
 use artisan_opspace::METRICS;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
@@ -113,7 +113,7 @@ impl PlaneGrid {
         let q: Vec<f64> = model
             .joints()
             .iter()
-            .map(|j| 0.0f64.clamp(j.lower, j.upper))
+            .map(|j| rest_value(j.lower, j.upper))
             .collect();
         let mut data = Data::new(model);
         forward_kinematics(model, &mut data, &q);
@@ -598,14 +598,10 @@ struct Solver<'a, const M: usize> {
 impl<'a, const M: usize> Solver<'a, M> {
     fn new(model: &'a Model, settings: &Settings, rows: [usize; M], o: &TaskMapOptions) -> Self {
         let n = model.nq();
-        let (mut lo, mut hi) = model.limits();
+        let (lo, hi) = joint_ranges(model);
         let mut periodic = vec![false; n];
         for (i, j) in model.joints().iter().enumerate() {
-            let unbounded = !lo[i].is_finite() || !hi[i].is_finite();
-            if unbounded {
-                lo[i] = -PI;
-                hi[i] = PI;
-            }
+            let unbounded = is_continuous(j.lower, j.upper);
             periodic[i] = j.kind == JointKind::Revolute
                 && (unbounded || ((hi[i] - lo[i]) - 2.0 * PI).abs() <= 1e-9);
         }
@@ -988,13 +984,7 @@ fn sq(a: &[f64]) -> f64 {
 /// The IK seeds: the first `n_seeds` scrambled Sobol points over the joint box, flattened.
 fn seeds(model: &Model, o: &TaskMapOptions) -> Result<Vec<f64>> {
     let n = model.nq();
-    let (mut lo, mut hi) = model.limits();
-    for (l, h) in lo.iter_mut().zip(hi.iter_mut()) {
-        if !l.is_finite() || !h.is_finite() {
-            *l = -PI;
-            *h = PI;
-        }
-    }
+    let (lo, hi) = joint_ranges(model);
     let sobol = Sobol::scrambled(n, o.seed)?;
     let mut out = vec![0.0; n * o.n_seeds];
     for (k, s) in out.chunks_exact_mut(n.max(1)).enumerate() {

@@ -1225,15 +1225,10 @@ fn workspace_ranges(
     layout: &ChainLayout,
     names: &[String],
 ) -> Result<Vec<[f64; 2]>, (String, String)> {
-    let pi = std::f64::consts::PI;
     let mut ranges: Vec<[f64; 2]> = (0..layout.nq())
         .map(|i| {
-            let j = &layout_joint_limits(layout, i);
-            if j.0.is_finite() && j.1.is_finite() {
-                [j.0, j.1]
-            } else {
-                [-pi, pi]
-            }
+            let (lower, upper) = layout_joint_limits(layout, i);
+            artisan_analysis::robot::joint_range(lower, upper)
         })
         .collect();
     for (name, r) in &w.ranges {

@@ -5,7 +5,7 @@
 
 use crate::design::{ConstrainedQuantity, Design, Sense};
 use crate::file::{Statistic, TaskKind};
-use artisan_analysis::robot::first_joint_is_vertical;
+use artisan_analysis::robot::{first_joint_is_vertical, rest_value};
 use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model, Scalar};
 pub use artisan_opspace::METRICS;
 use artisan_opspace::{evaluate, union, CostWeights, MetricId, Metrics, Request, Settings};
@@ -118,7 +118,7 @@ impl<'a> Evaluator<'a> {
         let dropped_first = !w.keep_vertical && first_joint_is_vertical(&model0);
         if dropped_first {
             domain = domain
-                .fix(0, 0.0f64.clamp(design.ranges[0][0], design.ranges[0][1]))
+                .fix(0, rest_value(design.ranges[0][0], design.ranges[0][1]))
                 .map_err(ws)?;
         }
         let sampler = Sampler::Sobol {
