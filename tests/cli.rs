@@ -281,7 +281,12 @@ fn puma_reference() -> PumaReferenceFile {
 
 #[test]
 fn metrics_puma_at_zero_has_the_documented_shape_and_mass_matrix() {
-    let v = run_json(&["metrics", PUMA, "--tip", "link6", "--q", PUMA_Q0, "--json"]);
+    // The output is JSON: there is no --json flag.
+    assert_bad_input(
+        &["metrics", PUMA, "--tip", "link6", "--q", PUMA_Q0, "--json"],
+        &["--json"],
+    );
+    let v = run_json(&["metrics", PUMA, "--tip", "link6", "--q", PUMA_Q0]);
     let top: BTreeSet<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
     assert_eq!(top, BTreeSet::from(["joints", "configs"]));
     assert_eq!(

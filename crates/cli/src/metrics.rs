@@ -60,9 +60,6 @@ pub struct MetricsArgs {
     /// JSON file with a list of configurations `{"q": [...], "qd": [...]}` (qd optional).
     #[arg(long, value_name = "FILE.json")]
     pub configs: Option<PathBuf>,
-    /// Print JSON (the only output format for now; kept for scripts).
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Options of the operational-space metrics, shared with `analyze`.
