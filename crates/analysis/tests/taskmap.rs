@@ -506,31 +506,6 @@ fn bad_rows_and_options_are_rejected() {
     assert!(task_map(&model, &s, &w, [0, 2], &g, &o).is_err());
 }
 
-/// Runtime of a default 41×41 map of the ARTISAN arm (run with `--release -- --ignored`).
-#[test]
-#[ignore]
-fn artisan4_default_map_timing() {
-    let model = artisan4();
-    let grid = PlaneGrid::covering_reach(&model, &Settings::default(), 0.0, 41);
-    let t = std::time::Instant::now();
-    let map = artisan_map(&grid, &TaskMapOptions::default());
-    let dt = t.elapsed();
-    let configs: usize = map.points.iter().map(|p| p.n_configs).sum();
-    let il = map.metric_index("norm_Lambda").unwrap();
-    println!(
-        "41x41 artisan4 map: {:.2} s on {} threads, {} reachable points, {} configurations, \
-         max error {:e} m, truncated {}, mean over positions of max ‖Λ‖ {:?}",
-        dt.as_secs_f64(),
-        rayon::current_num_threads(),
-        map.n_reachable,
-        configs,
-        map.accuracy.max_position_error,
-        map.accuracy.n_truncated,
-        map.position_average(il, Pick::Max)
-    );
-    println!("{}", map.accuracy.statement);
-}
-
 #[test]
 fn artisan4_map_reachability_matches_the_analytic_family() {
     let model = artisan4();
