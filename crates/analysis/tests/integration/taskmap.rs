@@ -2,31 +2,13 @@
 //! redundant arm's self-motion against the analytic family, the PUMA's branches, and
 //! thread-count independence.
 
+use crate::util::load;
 use artisan_analysis::taskmap::{
     reaching_configurations, task_map, Family, Pick, PlaneGrid, TaskMap, TaskMapOptions,
 };
-use artisan_dynamics::{
-    forward_kinematics, jacobian, ActuatorTable, ChainOptions, Data, Model, RobotDescription,
-};
+use artisan_dynamics::{forward_kinematics, jacobian, Data, Model};
 use artisan_opspace::{CostWeights, Settings};
 use std::f64::consts::PI;
-use std::path::PathBuf;
-
-fn robot_file(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../robots")
-        .join(rel)
-}
-
-fn load(urdf: &str, tip: &str, locks: &[(&str, f64)], actuators: Option<&str>) -> Model {
-    let d = RobotDescription::from_file(robot_file(urdf)).unwrap();
-    let opts = ChainOptions {
-        tip: Some(tip.into()),
-        locks: locks.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
-        actuators: actuators.map(|a| ActuatorTable::from_file(robot_file(a)).unwrap()),
-    };
-    d.build_model(&opts).unwrap()
-}
 
 fn planar2r() -> Model {
     // No actuator file: A(q) is the link-only closed form of the URDF header.

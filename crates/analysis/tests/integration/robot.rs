@@ -1,40 +1,25 @@
 //! The robot integrand over real arms: integrating out a vertical first joint, determinism.
 
+use crate::util::load_beside;
 use artisan_analysis::robot::*;
-use artisan_dynamics::*;
 use artisan_opspace::{CostWeights, Settings};
 use artisan_workspace::*;
-use std::path::PathBuf;
-
-fn load(urdf: &str, tip: &str) -> Model {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots");
-    let path = root.join(urdf);
-    let actuators = ActuatorTable::from_file(path.parent().unwrap().join("actuators.toml")).ok();
-    RobotDescription::from_file(&path)
-        .unwrap()
-        .build_model(&ChainOptions {
-            tip: Some(tip.into()),
-            locks: vec![],
-            actuators,
-        })
-        .unwrap()
-}
 
 #[test]
 fn vertical_first_joints_are_detected() {
-    assert!(first_joint_is_vertical(&load(
+    assert!(first_joint_is_vertical(&load_beside(
         "artisan4/artisan4.urdf",
         "wrist"
     )));
-    assert!(first_joint_is_vertical(&load(
+    assert!(first_joint_is_vertical(&load_beside(
         "puma560/puma560.urdf",
         "link6"
     )));
-    assert!(!first_joint_is_vertical(&load(
+    assert!(!first_joint_is_vertical(&load_beside(
         "planar2r/planar2r.urdf",
         "tip"
     )));
-    let mut tilted = load("artisan4/artisan4.urdf", "wrist");
+    let mut tilted = load_beside("artisan4/artisan4.urdf", "wrist");
     tilted.set_gravity(nalgebra::Vector3::new(0.0, -9.81, 0.0));
     assert!(!first_joint_is_vertical(&tilted));
 }
@@ -43,7 +28,7 @@ fn vertical_first_joints_are_detected() {
 /// the error estimates (8 independent scrambles each).
 #[test]
 fn integrating_out_the_vertical_joint_keeps_the_means() {
-    let model = load("artisan4/artisan4.urdf", "wrist");
+    let model = load_beside("artisan4/artisan4.urdf", "wrist");
     let f = RobotIntegrand::<3>::new(&model, Settings::default(), CostWeights::default());
     let opts = Options {
         replicates: 8,
@@ -87,7 +72,7 @@ fn integrating_out_the_vertical_joint_keeps_the_means() {
 #[test]
 fn robot_integral_is_bit_identical_for_any_thread_count() {
     // The PUMA's wrist point in link3's frame (its wrist links off the chain, merged).
-    let model = load("puma560/puma560.urdf", "link3");
+    let model = load_beside("puma560/puma560.urdf", "link3");
     let settings = Settings::default().with_point([-0.0203, -0.4331, 0.0]);
     let f = RobotIntegrand::<3>::new(&model, settings, CostWeights::default());
     let d = joint_domain(&model, true).unwrap();
