@@ -5,7 +5,7 @@
 //!   [`Integrand`](artisan_workspace::Integrand) ([`robot::RobotIntegrand`], one value per
 //!   entry of [`artisan_opspace::METRICS`]), the joint box it is integrated over
 //!   ([`robot::joint_domain`]), the task-space factor of the weight ([`robot::TaskRegion`]) and
-//!   the calibration of the cost weights ([`robot::calibrated_weights`]).
+//!   the calibration of the cost weights ([`robot::calibrated_cost_weights`]).
 //! * [`taskmap`]: the metrics over a plane of operational-point positions, with every
 //!   configuration that reaches each position (inverse kinematics, self-motion).
 //! * [`results`]: the typed results of `metrics`, `analyze` and `compare`, as written to JSON.

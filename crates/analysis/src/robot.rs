@@ -42,8 +42,8 @@ pub struct RobotIntegrand<'a, const M: usize> {
     pub model: &'a Model,
     /// Metric settings (operational point, norm, L, ...).
     pub settings: Settings,
-    /// Cost weights α and w.
-    pub weights: CostWeights,
+    /// Cost weights α and w of C1-C3 and C.
+    pub cost_weights: CostWeights,
     /// Jacobian rows of the task (see [`Metrics::with_rows`]).
     pub rows: [usize; M],
     /// Optional task-space factor of the weight.
@@ -52,11 +52,11 @@ pub struct RobotIntegrand<'a, const M: usize> {
 
 impl<'a, const M: usize> RobotIntegrand<'a, M> {
     /// The integrand for the task made of the first M Jacobian rows.
-    pub fn new(model: &'a Model, settings: Settings, weights: CostWeights) -> Self {
+    pub fn new(model: &'a Model, settings: Settings, cost_weights: CostWeights) -> Self {
         RobotIntegrand {
             model,
             settings,
-            weights,
+            cost_weights,
             rows: std::array::from_fn(|a| a),
             region: None,
         }
@@ -104,13 +104,13 @@ impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
             &mut s.data,
             &mut s.metrics,
             &self.settings,
-            &self.weights,
+            &self.cost_weights,
             q,
             &s.qd,
             robot_request(),
         );
         let m = &s.metrics;
-        let extra_weight = match &self.region {
+        let task_factor = match &self.region {
             Some(r) => r.factor(&[
                 s.data.op_position.x,
                 s.data.op_position.y,
@@ -121,14 +121,14 @@ impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
         if m.flags.is_singular() {
             return SampleInfo {
                 conditioning: m.conditioning,
-                extra_weight,
+                task_factor,
                 valid: false,
             };
         }
         write_metrics(m, out);
         SampleInfo {
             conditioning: m.conditioning,
-            extra_weight,
+            task_factor,
             valid: true,
         }
     }
@@ -209,7 +209,7 @@ pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
 /// wᵢ = 1 / mean Cᵢ, so that every term is 1 at the calibration design. A term whose halves
 /// are not finite (e.g. κ(Ev) infinite on the whole workspace) gets wᵢ = 0 and is named in
 /// the returned list.
-pub fn calibrated_weights(stats: &Stats) -> (CostWeights, Vec<&'static str>) {
+pub fn calibrated_cost_weights(stats: &Stats) -> (CostWeights, Vec<&'static str>) {
     let mean = |n: &str| stats.metric(n).map_or(f64::NAN, |m| m.mean);
     let mut weights = CostWeights::default();
     let mut off = Vec::new();

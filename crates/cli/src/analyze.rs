@@ -7,7 +7,7 @@ use crate::robot::{
 use anyhow::Result;
 use artisan_analysis::results::{metric_units, AnalyzeResult, JointBox};
 use artisan_analysis::robot::{
-    calibrated_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
+    calibrated_cost_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
 };
 use artisan_dynamics::Model;
 use artisan_opspace::{CostWeights, Settings, METRICS};
@@ -249,10 +249,10 @@ fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
 fn run_integral<const M: usize>(
     model: &Model,
     plan: &Plan,
-    weights: CostWeights,
+    cost_weights: CostWeights,
     opts: &Options<'_>,
 ) -> Result<Stats> {
-    let mut f = RobotIntegrand::<M>::new(model, plan.settings.clone(), weights);
+    let mut f = RobotIntegrand::<M>::new(model, plan.settings.clone(), cost_weights);
     f.region = plan.region;
     integrate(&plan.domain, &plan.weight, &plan.sampler, &f, opts).map_err(input_error)
 }
@@ -299,27 +299,27 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         ..Options::default()
     };
     let given = args.metric.alpha.is_some() || args.metric.weights.is_some();
-    let integral = |weights: CostWeights| {
+    let integral = |cost_weights: CostWeights| {
         crate::interrupt::cancellable(|| match args.task {
-            Task::Position => run_integral::<3>(&model, &plan, weights, &opts),
-            Task::Pose => run_integral::<6>(&model, &plan, weights, &opts),
+            Task::Position => run_integral::<3>(&model, &plan, cost_weights, &opts),
+            Task::Pose => run_integral::<6>(&model, &plan, cost_weights, &opts),
         })
     };
-    let (settings_weights, switched_off, calibrated, calibration) = if given {
+    let (cost_weights, switched_off, calibrated, calibration) = if given {
         (args.metric.settings([0.0; 3])?.1, vec![], false, None)
     } else {
         let stats = integral(CostWeights::default())?;
-        let (w, off) = calibrated_weights(&stats);
+        let (w, off) = calibrated_cost_weights(&stats);
         (w, off, true, Some(stats))
     };
-    let (stats, settings_weights, calibrated) = match calibration {
+    let (stats, cost_weights, calibrated) = match calibration {
         // Interrupted in the calibration pass: its partial statistics are those of every
         // metric, the costs with α = w = 1.
         Some(stats) if crate::interrupt::cancelled() => {
             eprintln!("interrupted in the calibration pass: cost terms with alpha = w = 1");
             (stats, CostWeights::default(), false)
         }
-        _ => (integral(settings_weights)?, settings_weights, calibrated),
+        _ => (integral(cost_weights)?, cost_weights, calibrated),
     };
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
@@ -328,7 +328,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         args,
         &plan,
         &stats,
-        &settings_weights,
+        &cost_weights,
         calibrated,
         &switched_off,
         elapsed,
@@ -344,7 +344,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
             joints: model.joints().iter().map(|j| j.name.clone()).collect(),
             task: format!("{:?}", args.task).to_lowercase(),
             settings: plan.settings.clone(),
-            cost_weights: settings_weights,
+            cost_weights,
             cost_weights_calibrated: calibrated,
             cost_terms_switched_off: switched_off.iter().map(|s| s.to_string()).collect(),
             weight: plan.weight.clone(),
@@ -369,7 +369,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         return Ok(false);
     }
     if let Some(path) = &args.map {
-        return write_map(args, &model, &plan, &settings_weights, &pool, path);
+        return write_map(args, &model, &plan, &cost_weights, &pool, path);
     }
     if let Some(dir) = &args.report {
         write_report(
@@ -377,7 +377,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
             &model,
             &plan,
             &stats,
-            &settings_weights,
+            &cost_weights,
             calibrated,
             &pool,
             dir,
@@ -391,7 +391,7 @@ fn write_map(
     args: &AnalyzeArgs,
     model: &Model,
     plan: &Plan,
-    weights: &CostWeights,
+    cost_weights: &CostWeights,
     pool: &rayon::ThreadPool,
     path: &std::path::Path,
 ) -> Result<bool> {
@@ -408,7 +408,7 @@ fn write_map(
             task_map_cancellable::<3>(
                 model,
                 &plan.settings,
-                weights,
+                cost_weights,
                 [0, 1, 2],
                 &grid,
                 &options,
@@ -474,7 +474,7 @@ fn write_report(
     model: &Model,
     plan: &Plan,
     stats: &Stats,
-    weights: &CostWeights,
+    cost_weights: &CostWeights,
     calibrated: bool,
     pool: &rayon::ThreadPool,
     dir: &std::path::Path,
@@ -492,7 +492,16 @@ fn write_report(
     };
     let started = Instant::now();
     let map = pool
-        .install(|| task_map::<3>(model, &plan.settings, weights, [0, 1, 2], &grid, &options))
+        .install(|| {
+            task_map::<3>(
+                model,
+                &plan.settings,
+                cost_weights,
+                [0, 1, 2],
+                &grid,
+                &options,
+            )
+        })
         .map_err(input_error)?;
     let name = model.name().to_string();
     let data = design_figure_data(&name, model, &plan.settings, &map)?;
@@ -572,12 +581,12 @@ fn write_report(
             "cost weights".to_string(),
             format!(
                 "alpha = {} kg, {} s²/m, {} s²/m; w = {} 1/kg, {} m/s², {} m/s²{}",
-                fmt_sig(weights.alpha[0]),
-                fmt_sig(weights.alpha[1]),
-                fmt_sig(weights.alpha[2]),
-                fmt_sig(weights.w[0]),
-                fmt_sig(weights.w[1]),
-                fmt_sig(weights.w[2]),
+                fmt_sig(cost_weights.alpha[0]),
+                fmt_sig(cost_weights.alpha[1]),
+                fmt_sig(cost_weights.alpha[2]),
+                fmt_sig(cost_weights.w[0]),
+                fmt_sig(cost_weights.w[1]),
+                fmt_sig(cost_weights.w[2]),
                 if calibrated {
                     " (balanced at this design, SPEC §4)"
                 } else {
@@ -648,7 +657,7 @@ fn print_table(
     args: &AnalyzeArgs,
     plan: &Plan,
     stats: &Stats,
-    weights: &CostWeights,
+    cost_weights: &CostWeights,
     calibrated: bool,
     off: &[&str],
     elapsed: f64,
@@ -701,12 +710,12 @@ fn print_table(
         } else {
             ""
         },
-        weights.alpha[0],
-        weights.alpha[1],
-        weights.alpha[2],
-        weights.w[0],
-        weights.w[1],
-        weights.w[2]
+        cost_weights.alpha[0],
+        cost_weights.alpha[1],
+        cost_weights.alpha[2],
+        cost_weights.w[0],
+        cost_weights.w[1],
+        cost_weights.w[2]
     );
     if !off.is_empty() {
         outln!(

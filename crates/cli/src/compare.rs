@@ -228,7 +228,7 @@ pub fn compare_specs(
     min_radius: Option<f64>,
 ) -> Result<(Vec<Model>, Vec<Stats>)> {
     let models = specs.iter().map(spec_model).collect::<Result<Vec<_>>>()?;
-    let weights = CostWeights::default();
+    let cost_weights = CostWeights::default();
     let mut stats = Vec::new();
     for (spec, model) in specs.iter().zip(&models) {
         let case = DesignCase {
@@ -238,7 +238,7 @@ pub fn compare_specs(
             ranges: None,
             min_radius,
         };
-        stats.push(design_stats(&case, weights, samples, seed)?);
+        stats.push(design_stats(&case, cost_weights, samples, seed)?);
     }
     Ok((models, stats))
 }

@@ -31,7 +31,12 @@ pub struct DesignCase<'a> {
 
 /// The workspace statistics of a design: Sobol points `n` (seed `seed`), four replicates for
 /// the error estimate, the SPEC weight, quantiles for the distribution figure.
-pub fn design_stats(case: &DesignCase, weights: CostWeights, n: u64, seed: u64) -> Result<Stats> {
+pub fn design_stats(
+    case: &DesignCase,
+    cost_weights: CostWeights,
+    n: u64,
+    seed: u64,
+) -> Result<Stats> {
     let model = case.model;
     let mut domain = joint_domain(model, true).map_err(crate::robot::input_error)?;
     if let Some(r) = &case.ranges {
@@ -44,7 +49,7 @@ pub fn design_stats(case: &DesignCase, weights: CostWeights, n: u64, seed: u64) 
         }
         domain = d;
     }
-    let mut f = RobotIntegrand::<3>::new(model, case.settings.clone(), weights);
+    let mut f = RobotIntegrand::<3>::new(model, case.settings.clone(), cost_weights);
     f.region = case.min_radius.map(|r| {
         let shoulder = model.joints().get(1).unwrap_or(&model.joints()[0]);
         let c = shoulder.origin_translation;
@@ -74,7 +79,7 @@ pub fn design_stats(case: &DesignCase, weights: CostWeights, n: u64, seed: u64) 
 pub fn design_figures(
     cases: &[DesignCase],
     stats: &[Stats],
-    weights: CostWeights,
+    cost_weights: CostWeights,
     grid: usize,
 ) -> Result<Vec<Figure>> {
     let draw = |e: artisan_report::Error| anyhow::anyhow!("{e}");
@@ -84,7 +89,7 @@ pub fn design_figures(
         let map = task_map::<3>(
             c.model,
             &c.settings,
-            &weights,
+            &cost_weights,
             [0, 1, 2],
             &g,
             &TaskMapOptions::default(),

@@ -279,8 +279,8 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
                 }
             }
         }
-        let weights = CostWeights { alpha: cal.alpha, w: cal.w };
-        let report_ev = Evaluator::new(&design, None, weights)
+        let cost_weights = CostWeights { alpha: cal.alpha, w: cal.w };
+        let report_ev = Evaluator::new(&design, None, cost_weights)
             .map_err(|e| anyhow::anyhow!("{e}"))?
             .with_all_metrics();
         let (before, tb, _) = stats(&report_ev, &result.start);
@@ -305,7 +305,7 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
         let mut summary = summary(&design, &report);
         let mut report = report;
         if design.task == artisan_study::TaskKind::Position {
-            let (text, rows) = compare_and_report(&design, &result, &report_ev, weights, &out)?;
+            let (text, rows) = compare_and_report(&design, &result, &report_ev, cost_weights, &out)?;
             summary.push_str(&text);
             report.comparison = rows;
         }
@@ -434,7 +434,7 @@ fn compare_and_report(
     design: &Design,
     result: &StudyResult,
     ev: &Evaluator,
-    weights: CostWeights,
+    cost_weights: CostWeights,
     out: &Path,
 ) -> Result<(String, Vec<ComparisonRow>)> {
     use crate::compare::{comparison_table, spec_model, DesignSpec};
@@ -491,7 +491,7 @@ fn compare_and_report(
         .collect();
     let stats = cases
         .iter()
-        .map(|c| design_stats(c, weights, n, seed))
+        .map(|c| design_stats(c, cost_weights, n, seed))
         .collect::<Result<Vec<_>>>()?;
     let names: Vec<String> = cases.iter().map(|c| c.name.clone()).collect();
     let rows = comparison_rows(&names, &stats);
@@ -517,7 +517,7 @@ fn compare_and_report(
                 ranges: Some(design.ranges.clone()),
                 min_radius: design.file.workspace.min_radius,
             };
-            s_stats.push(design_stats(&c, weights, n, seed)?);
+            s_stats.push(design_stats(&c, cost_weights, n, seed)?);
             s_names.push(c.name.clone());
         }
         text.push_str(&format!(
@@ -525,7 +525,7 @@ fn compare_and_report(
             comparison_table(&s_names, &s_stats)
         ));
     }
-    let mut figures = design_figures(&cases, &stats, weights, 11)?;
+    let mut figures = design_figures(&cases, &stats, cost_weights, 11)?;
     let history = OptimizationHistory {
         steps: result
             .steps

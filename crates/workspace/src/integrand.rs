@@ -9,25 +9,25 @@ pub struct SampleInfo {
     pub conditioning: f64,
     /// Task-space factor in `[0, 1]` (1 by default), multiplied into the weight when
     /// [`crate::Weight::task_space`] is on; a value outside `[0, 1]` excludes the sample.
-    pub extra_weight: f64,
+    pub task_factor: f64,
     /// `false` when the metrics could not be computed at this configuration (e.g. a singular
     /// matrix). A sample with `valid == false` and `w > 0` is excluded and counted.
     pub valid: bool,
 }
 
 impl Default for SampleInfo {
-    /// Perfect conditioning (`r = 1`), `extra_weight = 1`, valid.
+    /// Perfect conditioning (`r = 1`), `task_factor = 1`, valid.
     fn default() -> Self {
         Self {
             conditioning: 1.0,
-            extra_weight: 1.0,
+            task_factor: 1.0,
             valid: true,
         }
     }
 }
 
 impl SampleInfo {
-    /// A valid sample with conditioning `r` and `extra_weight = 1`.
+    /// A valid sample with conditioning `r` and `task_factor = 1`.
     pub fn with_conditioning(conditioning: f64) -> Self {
         Self {
             conditioning,

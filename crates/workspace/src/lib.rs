@@ -11,7 +11,7 @@
 //!
 //! * [`Domain`]: the box, with dimensions that may be integrated out (held fixed, not
 //!   sampled, reported in [`Stats::dropped`]).
-//! * [`Weight`]: `w(q) = Π_i s(d_i/δ_i) · s((r − r_lo)/(r_hi − r_lo)) · extra_weight`.
+//! * [`Weight`]: `w(q) = Π_i s(d_i/δ_i) · s((r − r_lo)/(r_hi − r_lo)) · task_factor`.
 //! * [`Sampler`]: Owen-scrambled Sobol (default), tensor Gauss-Legendre, Monte Carlo; the
 //!   points are a pure function of the sampler parameters (common random numbers).
 //! * [`integrate`]: rayon-parallel, chunked, folded in chunk order, hence bit-for-bit the

@@ -48,11 +48,11 @@ impl Default for ConditioningBand {
 
 /// The weight of SPEC §4 (dimensionless, in `[0, 1]`):
 ///
-/// `w(q) = Π_{i free} s(d_i / δ_i) · s((r(q) − r_lo)/(r_hi − r_lo)) · extra_weight(q)`
+/// `w(q) = Π_{i free} s(d_i / δ_i) · s((r(q) − r_lo)/(r_hi − r_lo)) · task_factor(q)`
 ///
 /// with `s` = [`smoothstep`], `d_i = min(q_i − lower_i, upper_i − q_i)` the distance of `q_i`
 /// to its nearest limit, `δ_i` = [`LimitMargin`] fraction of the range, `r(q)` =
-/// [`SampleInfo::conditioning`] and `extra_weight` = [`SampleInfo::extra_weight`] (the
+/// [`SampleInfo::conditioning`] and `task_factor` = [`SampleInfo::task_factor`] (the
 /// optional task-space factor). Dimensions integrated out get no joint-limit factor. Each
 /// factor can be switched off; [`Weight::uniform`] is `w ≡ 1`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,7 +61,7 @@ pub struct Weight {
     pub limit_margin: LimitMargin,
     /// The conditioning factor, `None` to switch it off.
     pub conditioning: Option<ConditioningBand>,
-    /// Whether to multiply by the integrand's [`SampleInfo::extra_weight`].
+    /// Whether to multiply by the integrand's [`SampleInfo::task_factor`].
     pub task_space: bool,
 }
 
@@ -220,7 +220,7 @@ impl Weight {
             }
         }
         if self.task_space {
-            let e = info.extra_weight;
+            let e = info.task_factor;
             if !(0.0..=1.0).contains(&e) {
                 return f64::NAN;
             }
@@ -294,7 +294,7 @@ mod tests {
             let q: Vec<f64> = (0..4)
                 .map(|i| domain.lower()[i] + u[i] * (domain.upper()[i] - domain.lower()[i]))
                 .collect();
-            let info = SampleInfo { conditioning: r, extra_weight: extra, valid: true };
+            let info = SampleInfo { conditioning: r, task_factor: extra, valid: true };
             for w in [
                 Weight::default(),
                 Weight::uniform(),

@@ -310,7 +310,7 @@ fn robot_like() -> impl Integrand {
             }
             SampleInfo {
                 conditioning: r,
-                extra_weight: if q[0] > 2.5 { 0.5 } else { 1.0 },
+                task_factor: if q[0] > 2.5 { 0.5 } else { 1.0 },
                 valid: q[3] > -0.9,
             }
         },
@@ -405,7 +405,7 @@ fn weight_zero_at_limits_one_inside() {
     assert!((v - 0.5).abs() < 1e-12);
     // Task-space factor multiplies.
     let info = SampleInfo {
-        extra_weight: 0.25,
+        task_factor: 0.25,
         ..good
     };
     assert_eq!(w.eval(&d, &[0.0, 2.0], &info), 0.25);
@@ -452,7 +452,7 @@ proptest::proptest! {
     #[test]
     fn weight_in_unit_interval(q0 in -1.0f64..=1.0, q1 in 0.0f64..=4.0, r in 0.0f64..=1.0, e in 0.0f64..=1.0) {
         let d = uniform_box(&[-1.0, 0.0], &[1.0, 4.0]);
-        let info = SampleInfo { conditioning: r, extra_weight: e, valid: true };
+        let info = SampleInfo { conditioning: r, task_factor: e, valid: true };
         let w = Weight::default().eval(&d, &[q0, q1], &info);
         proptest::prop_assert!((0.0..=1.0).contains(&w));
     }
@@ -586,7 +586,7 @@ fn invalid_and_nonfinite_samples_are_counted_not_averaged() {
             out[0] = 1.0;
         }
         SampleInfo {
-            extra_weight: if q[1] > 0.9 { 2.0 } else { 1.0 },
+            task_factor: if q[1] > 0.9 { 2.0 } else { 1.0 },
             ..SampleInfo::default()
         }
     });
@@ -671,7 +671,7 @@ fn weighted_statistics_and_quantiles() {
         out[0] = q[0];
         out[1] = -3.0 * q[0];
         SampleInfo {
-            extra_weight: 2.0 * q[1],
+            task_factor: 2.0 * q[1],
             ..SampleInfo::default()
         }
     });
