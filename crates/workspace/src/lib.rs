@@ -45,17 +45,19 @@ mod error;
 mod integrand;
 mod integrate;
 mod joe_kuo;
+mod options;
 mod sampler;
+mod stats;
 mod weight;
 
 pub use domain::{Domain, DroppedDim};
 pub use error::{Error, Result};
 pub use integrand::{FnIntegrand, Integrand, SampleInfo};
-pub use integrate::{
-    integrate, ErrorMethod, MetricStats, Options, ProgressFn, Quantile, Stats, DEFAULT_CHUNK_SIZE,
-};
+pub use integrate::integrate;
+pub use options::{Options, ProgressFn, DEFAULT_CHUNK_SIZE};
 pub use sampler::{
     gauss_legendre, replicate_seed, PointSet, Sampler, Sobol, GAUSS_MAX_ORDER, MAX_POINTS,
     SOBOL_MAX_DIMS,
 };
+pub use stats::{ErrorMethod, MetricStats, Quantile, Stats};
 pub use weight::{smoothstep, ConditioningBand, LimitMargin, Weight};
