@@ -42,8 +42,8 @@ pub struct RobotIntegrand<'a, const M: usize> {
     pub model: &'a Model,
     /// Metric settings (operational point, norm, L, ...).
     pub settings: Settings,
-    /// Cost weights α and w.
-    pub weights: CostWeights,
+    /// Cost weights α and w of C1-C3 and C.
+    pub cost_weights: CostWeights,
     /// Jacobian rows of the task (see [`Metrics::with_rows`]).
     pub rows: [usize; M],
     /// Optional task-space factor of the weight.
@@ -52,11 +52,11 @@ pub struct RobotIntegrand<'a, const M: usize> {
 
 impl<'a, const M: usize> RobotIntegrand<'a, M> {
     /// The integrand for the task made of the first M Jacobian rows.
-    pub fn new(model: &'a Model, settings: Settings, weights: CostWeights) -> Self {
+    pub fn new(model: &'a Model, settings: Settings, cost_weights: CostWeights) -> Self {
         RobotIntegrand {
             model,
             settings,
-            weights,
+            cost_weights,
             rows: std::array::from_fn(|a| a),
             region: None,
         }
@@ -104,13 +104,13 @@ impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
             &mut s.data,
             &mut s.metrics,
             &self.settings,
-            &self.weights,
+            &self.cost_weights,
             q,
             &s.qd,
             robot_request(),
         );
         let m = &s.metrics;
-        let extra_weight = match &self.region {
+        let task_factor = match &self.region {
             Some(r) => r.factor(&[
                 s.data.op_position.x,
                 s.data.op_position.y,
@@ -121,14 +121,14 @@ impl<const M: usize> Integrand for RobotIntegrand<'_, M> {
         if m.flags.is_singular() {
             return SampleInfo {
                 conditioning: m.conditioning,
-                extra_weight,
+                task_factor,
                 valid: false,
             };
         }
         write_metrics(m, out);
         SampleInfo {
             conditioning: m.conditioning,
-            extra_weight,
+            task_factor,
             valid: true,
         }
     }
@@ -149,19 +149,46 @@ pub fn first_joint_is_vertical(model: &Model) -> bool {
     axis.cross(g).norm() <= 1e-12 * g.norm()
 }
 
-/// The joint box of `model` from its limits (a continuous joint gets [−π, π]), with the
+/// Whether a joint with these limits is continuous (a limit is not finite).
+pub fn is_continuous(lower: f64, upper: f64) -> bool {
+    !lower.is_finite() || !upper.is_finite()
+}
+
+/// The range a joint is sampled and solved over: its limits, or [−π, π] for a continuous
+/// joint.
+pub fn joint_range(lower: f64, upper: f64) -> [f64; 2] {
+    let pi = std::f64::consts::PI;
+    if is_continuous(lower, upper) {
+        [-pi, pi]
+    } else {
+        [lower, upper]
+    }
+}
+
+/// The [`joint_range`]s of every joint of `model`, as lower and upper bounds.
+pub fn joint_ranges(model: &Model) -> (Vec<f64>, Vec<f64>) {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            let [l, h] = joint_range(j.lower, j.upper);
+            (l, h)
+        })
+        .unzip()
+}
+
+/// The value of a joint that is held rather than sampled (a vertical first joint, the plane
+/// of a task map): 0, or the nearest end of its range.
+pub fn rest_value(lower: f64, upper: f64) -> f64 {
+    0.0f64.clamp(lower, upper)
+}
+
+/// The joint box of `model` from its [`joint_range`]s, with the
 /// first joint integrated out (held at 0, or its nearest limit) when it is vertical and
 /// `drop_vertical` is set. A joint whose lower and upper limits are equal cannot move: it is
 /// held at that value (a fixed dimension), as if locked.
 pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
-    let pi = std::f64::consts::PI;
-    let (mut lo, mut hi) = model.limits();
-    for (l, h) in lo.iter_mut().zip(hi.iter_mut()) {
-        if !l.is_finite() || !h.is_finite() {
-            *l = -pi;
-            *h = pi;
-        }
-    }
+    let (lo, hi) = joint_ranges(model);
     let pinned: Vec<usize> = (0..lo.len()).filter(|&i| lo[i] == hi[i]).collect();
     let widened: Vec<f64> = (0..hi.len())
         .map(|i| if lo[i] == hi[i] { lo[i] + 1.0 } else { hi[i] })
@@ -171,7 +198,7 @@ pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
         d = d.fix(i, lo[i])?;
     }
     if drop_vertical && first_joint_is_vertical(model) && !pinned.contains(&0) {
-        d = d.fix(0, 0.0f64.clamp(lo[0], hi[0]))?;
+        d = d.fix(0, rest_value(lo[0], hi[0]))?;
     }
     Ok(d)
 }
@@ -182,7 +209,7 @@ pub fn joint_domain(model: &Model, drop_vertical: bool) -> Result<Domain> {
 /// wᵢ = 1 / mean Cᵢ, so that every term is 1 at the calibration design. A term whose halves
 /// are not finite (e.g. κ(Ev) infinite on the whole workspace) gets wᵢ = 0 and is named in
 /// the returned list.
-pub fn calibrated_weights(stats: &Stats) -> (CostWeights, Vec<&'static str>) {
+pub fn calibrated_cost_weights(stats: &Stats) -> (CostWeights, Vec<&'static str>) {
     let mean = |n: &str| stats.metric(n).map_or(f64::NAN, |m| m.mean);
     let mut weights = CostWeights::default();
     let mut off = Vec::new();

@@ -5,15 +5,15 @@ use crate::robot::{
     bad_input, check_chain_size, input_error, parse_list, require_torques, Numbers, RobotArgs,
 };
 use anyhow::Result;
+use artisan_analysis::results::{metric_units, AnalyzeResult, JointBox};
 use artisan_analysis::robot::{
-    calibrated_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
+    calibrated_cost_weights, first_joint_is_vertical, joint_domain, RobotIntegrand, TaskRegion,
 };
 use artisan_dynamics::Model;
 use artisan_opspace::{CostWeights, Settings, METRICS};
 use artisan_workspace::{integrate, Domain, Options, Sampler, Stats, Weight};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -245,10 +245,10 @@ fn plan(args: &AnalyzeArgs, model: &Model) -> Result<Plan> {
 fn run_integral<const M: usize>(
     model: &Model,
     plan: &Plan,
-    weights: CostWeights,
+    cost_weights: CostWeights,
     opts: &Options<'_>,
 ) -> Result<Stats> {
-    let mut f = RobotIntegrand::<M>::new(model, plan.settings.clone(), weights);
+    let mut f = RobotIntegrand::<M>::new(model, plan.settings.clone(), cost_weights);
     f.region = plan.region;
     integrate(&plan.domain, &plan.weight, &plan.sampler, &f, opts).map_err(input_error)
 }
@@ -295,27 +295,27 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         ..Options::default()
     };
     let given = args.metric.alpha.is_some() || args.metric.weights.is_some();
-    let integral = |weights: CostWeights| {
+    let integral = |cost_weights: CostWeights| {
         crate::interrupt::cancellable(|| match args.task {
-            Task::Position => run_integral::<3>(&model, &plan, weights, &opts),
-            Task::Pose => run_integral::<6>(&model, &plan, weights, &opts),
+            Task::Position => run_integral::<3>(&model, &plan, cost_weights, &opts),
+            Task::Pose => run_integral::<6>(&model, &plan, cost_weights, &opts),
         })
     };
-    let (settings_weights, switched_off, calibrated, calibration) = if given {
+    let (cost_weights, switched_off, calibrated, calibration) = if given {
         (args.metric.settings([0.0; 3])?.1, vec![], false, None)
     } else {
         let stats = integral(CostWeights::default())?;
-        let (w, off) = calibrated_weights(&stats);
+        let (w, off) = calibrated_cost_weights(&stats);
         (w, off, true, Some(stats))
     };
-    let (stats, settings_weights, calibrated) = match calibration {
+    let (stats, cost_weights, calibrated) = match calibration {
         // Interrupted in the calibration pass: its partial statistics are those of every
         // metric, the costs with α = w = 1.
         Some(stats) if crate::interrupt::cancelled() => {
             eprintln!("interrupted in the calibration pass: cost terms with alpha = w = 1");
             (stats, CostWeights::default(), false)
         }
-        _ => (integral(settings_weights)?, settings_weights, calibrated),
+        _ => (integral(cost_weights)?, cost_weights, calibrated),
     };
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
@@ -324,7 +324,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         args,
         &plan,
         &stats,
-        &settings_weights,
+        &cost_weights,
         calibrated,
         &switched_off,
         elapsed,
@@ -334,22 +334,26 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         for m in &mut stats.metrics {
             m.quantiles.truncate(2);
         }
-        let out = json!({
-            "robot": model.name(),
-            "tip": model.tip_link(),
-            "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
-            "task": format!("{:?}", args.task).to_lowercase(),
-            "settings": plan.settings,
-            "cost_weights": settings_weights,
-            "cost_weights_calibrated": calibrated,
-            "cost_terms_switched_off": switched_off,
-            "weight": plan.weight,
-            "task_region": plan.region,
-            "domain": {"lower": plan.domain.lower(), "upper": plan.domain.upper()},
-            "units": METRICS.iter().map(|d| (d.name.to_string(), json!(d.unit))).collect::<serde_json::Map<_, _>>(),
-            "stats": stats,
-        });
-        let text = serde_json::to_string_pretty(&out)?;
+        let out = AnalyzeResult {
+            robot: model.name().to_string(),
+            tip: model.tip_link().to_string(),
+            joints: model.joints().iter().map(|j| j.name.clone()).collect(),
+            task: format!("{:?}", args.task).to_lowercase(),
+            settings: plan.settings.clone(),
+            cost_weights,
+            cost_weights_calibrated: calibrated,
+            cost_terms_switched_off: switched_off.iter().map(|s| s.to_string()).collect(),
+            weight: plan.weight.clone(),
+            task_region: plan.region,
+            domain: JointBox {
+                lower: plan.domain.lower().to_vec(),
+                upper: plan.domain.upper().to_vec(),
+            },
+            units: metric_units(),
+            stats,
+        };
+        // Through a `Value`: its keys are sorted at every level.
+        let text = serde_json::to_string_pretty(&serde_json::to_value(&out)?)?;
         crate::output::write_atomic(path, (text + "\n").as_bytes())?;
         eprintln!("wrote {}", path.display());
     }
@@ -361,7 +365,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
         return Ok(false);
     }
     if let Some(path) = &args.map {
-        return write_map(args, &model, &plan, &settings_weights, &pool, path);
+        return write_map(args, &model, &plan, &cost_weights, &pool, path);
     }
     if let Some(dir) = &args.report {
         write_report(
@@ -369,7 +373,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<bool> {
             &model,
             &plan,
             &stats,
-            &settings_weights,
+            &cost_weights,
             calibrated,
             &pool,
             dir,
@@ -383,7 +387,7 @@ fn write_map(
     args: &AnalyzeArgs,
     model: &Model,
     plan: &Plan,
-    weights: &CostWeights,
+    cost_weights: &CostWeights,
     pool: &rayon::ThreadPool,
     path: &std::path::Path,
 ) -> Result<bool> {
@@ -400,7 +404,7 @@ fn write_map(
             task_map_cancellable::<3>(
                 model,
                 &plan.settings,
-                weights,
+                cost_weights,
                 [0, 1, 2],
                 &grid,
                 &options,
@@ -466,7 +470,7 @@ fn write_report(
     model: &Model,
     plan: &Plan,
     stats: &Stats,
-    weights: &CostWeights,
+    cost_weights: &CostWeights,
     calibrated: bool,
     pool: &rayon::ThreadPool,
     dir: &std::path::Path,
@@ -484,7 +488,16 @@ fn write_report(
     };
     let started = Instant::now();
     let map = pool
-        .install(|| task_map::<3>(model, &plan.settings, weights, [0, 1, 2], &grid, &options))
+        .install(|| {
+            task_map::<3>(
+                model,
+                &plan.settings,
+                cost_weights,
+                [0, 1, 2],
+                &grid,
+                &options,
+            )
+        })
         .map_err(input_error)?;
     let name = model.name().to_string();
     let data = design_figure_data(&name, model, &plan.settings, &map)?;
@@ -564,12 +577,12 @@ fn write_report(
             "cost weights".to_string(),
             format!(
                 "alpha = {} kg, {} s²/m, {} s²/m; w = {} 1/kg, {} m/s², {} m/s²{}",
-                fmt_sig(weights.alpha[0]),
-                fmt_sig(weights.alpha[1]),
-                fmt_sig(weights.alpha[2]),
-                fmt_sig(weights.w[0]),
-                fmt_sig(weights.w[1]),
-                fmt_sig(weights.w[2]),
+                fmt_sig(cost_weights.alpha[0]),
+                fmt_sig(cost_weights.alpha[1]),
+                fmt_sig(cost_weights.alpha[2]),
+                fmt_sig(cost_weights.w[0]),
+                fmt_sig(cost_weights.w[1]),
+                fmt_sig(cost_weights.w[2]),
                 if calibrated {
                     " (balanced at this design, SPEC §4)"
                 } else {
@@ -640,7 +653,7 @@ fn print_table(
     args: &AnalyzeArgs,
     plan: &Plan,
     stats: &Stats,
-    weights: &CostWeights,
+    cost_weights: &CostWeights,
     calibrated: bool,
     off: &[&str],
     elapsed: f64,
@@ -693,12 +706,12 @@ fn print_table(
         } else {
             ""
         },
-        weights.alpha[0],
-        weights.alpha[1],
-        weights.alpha[2],
-        weights.w[0],
-        weights.w[1],
-        weights.w[2]
+        cost_weights.alpha[0],
+        cost_weights.alpha[1],
+        cost_weights.alpha[2],
+        cost_weights.w[0],
+        cost_weights.w[1],
+        cost_weights.w[2]
     );
     if !off.is_empty() {
         outln!(

@@ -3,6 +3,7 @@
 use crate::output::write_atomic;
 use crate::robot::InputError;
 use anyhow::Result;
+use artisan_analysis::results::ComparisonRow;
 use artisan_opspace::CostWeights;
 use artisan_study::{
     calibrate, run_study, Calibration, Checkpoint, CostForm, Design, Evaluator, IterationRow,
@@ -116,7 +117,7 @@ struct OptimizeReport<'a> {
     cost_terms_after: [f64; 3],
     infinite_share_after: [f64; 3],
     /// The comparison with the baselines (SPEC §7 (a)), one row per design.
-    comparison: Vec<crate::compare::ComparisonRow>,
+    comparison: Vec<ComparisonRow>,
     /// The comparison over common positions (SPEC §7 (b)), values in the order of
     /// `comparison`'s designs.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -328,8 +329,8 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
                 }
             }
         }
-        let weights = CostWeights { alpha: cal.alpha, w: cal.w };
-        let report_ev = Evaluator::new(&design, None, weights)
+        let cost_weights = CostWeights { alpha: cal.alpha, w: cal.w };
+        let report_ev = Evaluator::new(&design, None, cost_weights)
             .map_err(|e| anyhow::anyhow!("{e}"))?
             .with_all_metrics();
         let (before, tb, _) = stats(&report_ev, &result.start);
@@ -357,7 +358,7 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
         let mut report = report;
         if design.task == artisan_study::TaskKind::Position {
             let (text, rows, positions) =
-                compare_and_report(&design, &result, &report_ev, weights, &out)?;
+                compare_and_report(&design, &result, &report_ev, cost_weights, &out)?;
             summary.push_str(&text);
             report.comparison = rows;
             report.positions = Some(positions);
@@ -502,18 +503,15 @@ fn compare_and_report(
     design: &Design,
     result: &StudyResult,
     ev: &Evaluator,
-    weights: CostWeights,
+    cost_weights: CostWeights,
     out: &Path,
-) -> Result<(
-    String,
-    Vec<crate::compare::ComparisonRow>,
-    PositionComparison,
-)> {
-    use crate::compare::{comparison_rows, comparison_table, spec_model, DesignSpec};
+) -> Result<(String, Vec<ComparisonRow>, PositionComparison)> {
+    use crate::compare::{comparison_table, spec_model, DesignSpec};
     use crate::designs::{design_figures, design_stats, write_designs_report, DesignCase};
     use artisan_analysis::positions::{
         common_positions, position_rows, position_statement, position_table, PositionOptions,
     };
+    use artisan_analysis::results::comparison_rows;
     use artisan_report::{optimization_figure, OptimizationHistory, StepHistory};
     let dir = design
         .path
@@ -565,7 +563,7 @@ fn compare_and_report(
         .collect();
     let stats = cases
         .iter()
-        .map(|c| design_stats(c, weights, n, seed))
+        .map(|c| design_stats(c, cost_weights, n, seed))
         .collect::<Result<Vec<_>>>()?;
     let names: Vec<String> = cases.iter().map(|c| c.name.clone()).collect();
     let rows = comparison_rows(&names, &stats);
@@ -611,7 +609,7 @@ fn compare_and_report(
                 ranges: Some(design.ranges.clone()),
                 min_radius: design.file.workspace.min_radius,
             };
-            s_stats.push(design_stats(&c, weights, n, seed)?);
+            s_stats.push(design_stats(&c, cost_weights, n, seed)?);
             s_names.push(c.name.clone());
         }
         text.push_str(&format!(
@@ -619,7 +617,7 @@ fn compare_and_report(
             comparison_table(&s_names, &s_stats)
         ));
     }
-    let mut figures = design_figures(&cases, &stats, weights, 11)?;
+    let mut figures = design_figures(&cases, &stats, cost_weights, 11)?;
     let history = OptimizationHistory {
         steps: result
             .steps

@@ -11,7 +11,7 @@
 //!
 //! * [`Domain`]: the box, with dimensions that may be integrated out (held fixed, not
 //!   sampled, reported in [`Stats::dropped`]).
-//! * [`Weight`]: `w(q) = Π_i s(d_i/δ_i) · s((r − r_lo)/(r_hi − r_lo)) · extra_weight`.
+//! * [`Weight`]: `w(q) = Π_i s(d_i/δ_i) · s((r − r_lo)/(r_hi − r_lo)) · task_factor`.
 //! * [`Sampler`]: Owen-scrambled Sobol (default), tensor Gauss-Legendre, Monte Carlo; the
 //!   points are a pure function of the sampler parameters (common random numbers).
 //! * [`integrate`]: rayon-parallel, chunked, folded in chunk order, hence bit-for-bit the
@@ -45,17 +45,19 @@ mod error;
 mod integrand;
 mod integrate;
 mod joe_kuo;
+mod options;
 mod sampler;
+mod stats;
 mod weight;
 
 pub use domain::{Domain, DroppedDim};
 pub use error::{Error, Result};
 pub use integrand::{FnIntegrand, Integrand, SampleInfo};
-pub use integrate::{
-    integrate, ErrorMethod, MetricStats, Options, ProgressFn, Quantile, Stats, DEFAULT_CHUNK_SIZE,
-};
+pub use integrate::integrate;
+pub use options::{Options, ProgressFn, DEFAULT_CHUNK_SIZE};
 pub use sampler::{
     gauss_legendre, replicate_seed, PointSet, Sampler, Sobol, GAUSS_MAX_ORDER, MAX_POINTS,
     SOBOL_MAX_DIMS,
 };
+pub use stats::{ErrorMethod, MetricStats, Quantile, Stats};
 pub use weight::{smoothstep, ConditioningBand, LimitMargin, Weight};

@@ -2,31 +2,13 @@
 //! redundant arm's self-motion against the analytic family, the PUMA's branches, and
 //! thread-count independence.
 
+use crate::util::load;
 use artisan_analysis::taskmap::{
     reaching_configurations, task_map, Family, Pick, PlaneGrid, TaskMap, TaskMapOptions,
 };
-use artisan_dynamics::{
-    forward_kinematics, jacobian, ActuatorTable, ChainOptions, Data, Model, RobotDescription,
-};
+use artisan_dynamics::{forward_kinematics, jacobian, Data, Model};
 use artisan_opspace::{CostWeights, Settings};
 use std::f64::consts::PI;
-use std::path::PathBuf;
-
-fn robot_file(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../robots")
-        .join(rel)
-}
-
-fn load(urdf: &str, tip: &str, locks: &[(&str, f64)], actuators: Option<&str>) -> Model {
-    let d = RobotDescription::from_file(robot_file(urdf)).unwrap();
-    let opts = ChainOptions {
-        tip: Some(tip.into()),
-        locks: locks.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
-        actuators: actuators.map(|a| ActuatorTable::from_file(robot_file(a)).unwrap()),
-    };
-    d.build_model(&opts).unwrap()
-}
 
 fn planar2r() -> Model {
     // No actuator file: A(q) is the link-only closed form of the URDF header.
@@ -504,31 +486,6 @@ fn bad_rows_and_options_are_rejected() {
     let mut g = grid.clone();
     g.u = [1.0, 1.0, 0.0];
     assert!(task_map(&model, &s, &w, [0, 2], &g, &o).is_err());
-}
-
-/// Runtime of a default 41×41 map of the ARTISAN arm (run with `--release -- --ignored`).
-#[test]
-#[ignore]
-fn artisan4_default_map_timing() {
-    let model = artisan4();
-    let grid = PlaneGrid::covering_reach(&model, &Settings::default(), 0.0, 41);
-    let t = std::time::Instant::now();
-    let map = artisan_map(&grid, &TaskMapOptions::default());
-    let dt = t.elapsed();
-    let configs: usize = map.points.iter().map(|p| p.n_configs).sum();
-    let il = map.metric_index("norm_Lambda").unwrap();
-    println!(
-        "41x41 artisan4 map: {:.2} s on {} threads, {} reachable points, {} configurations, \
-         max error {:e} m, truncated {}, mean over positions of max ‖Λ‖ {:?}",
-        dt.as_secs_f64(),
-        rayon::current_num_threads(),
-        map.n_reachable,
-        configs,
-        map.accuracy.max_position_error,
-        map.accuracy.n_truncated,
-        map.position_average(il, Pick::Max)
-    );
-    println!("{}", map.accuracy.statement);
 }
 
 #[test]
