@@ -1,7 +1,7 @@
 //! The design study's kernels on the shipped ARTISAN-like design (robots/artisan4/design.toml)
 //! at the optimizer's sample count: one cost evaluation (values of the cost and of every
-//! constraint), one cost + gradient evaluation (forward mode, every parameter free), and the
-//! whole `optimize` study.
+//! constraint), one cost + gradient evaluation (forward mode, every parameter free), the same
+//! two with the task form of the cost, and the whole `optimize` study.
 
 use artisan_opspace::CostWeights;
 use artisan_study::{calibrate, run_study, Design, Evaluator, IterationRow};
@@ -32,6 +32,24 @@ fn bench_eval(c: &mut Criterion) {
     g.sample_size(20);
     g.bench_function("cost", |b| b.iter(|| ev.values(&eta, [true; 3], false)));
     g.bench_function("cost_and_gradient", |b| {
+        b.iter(|| ev.values_and_gradients(&eta, &free, [true; 3], false))
+    });
+    // The same design with the task form of the cost (its default grid and configurations).
+    let mut task = d.clone();
+    task.file.cost.form = artisan_study::CostForm::Task;
+    let ev = Evaluator::new(
+        &task,
+        None,
+        CostWeights {
+            alpha: cal.alpha,
+            w: cal.w,
+        },
+    )
+    .unwrap();
+    g.bench_function("task_form_cost", |b| {
+        b.iter(|| ev.values(&eta, [true; 3], false))
+    });
+    g.bench_function("task_form_cost_and_gradient", |b| {
         b.iter(|| ev.values_and_gradients(&eta, &free, [true; 3], false))
     });
     g.finish();
