@@ -617,6 +617,7 @@ fn write_report(
             "Weighted statistics over the joint workspace ({}); ∞ share: fraction of the              weight where the metric is infinite (left out of its other statistics).",
             free.join(", ")
         ),
+        tables: Vec::new(),
         figures,
         settings,
         command: command_line(),

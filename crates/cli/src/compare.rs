@@ -264,6 +264,7 @@ pub fn run(args: &CompareArgs) -> Result<()> {
     let (models, stats) = compare_specs(&specs, args.samples, args.seed, args.min_radius)?;
     let names: Vec<String> = specs.iter().map(|s| s.name.clone()).collect();
     outln!("{}", comparison_table(&names, &stats));
+    let mut positions = None;
     if args.grid > 0 {
         use artisan_analysis::positions::{
             common_positions, position_rows, position_statement, position_table, PositionOptions,
@@ -280,11 +281,18 @@ pub fn run(args: &CompareArgs) -> Result<()> {
         };
         let common = common_positions(&designs, &options).map_err(input_error)?;
         let rows = position_rows(&common);
-        outln!("{}:", position_statement(&common, &options));
+        let statement = position_statement(&common, &options);
+        outln!("{statement}:");
         outln!("{}", position_table(&names, &common, &rows));
+        positions = Some((statement, rows));
     }
     if let Some(dir) = &args.report {
-        write_compare_report(dir, &specs, &models, &stats, args.min_radius)?;
+        let tables = crate::designs::comparison_tables(
+            &names,
+            &artisan_analysis::results::comparison_rows(&names, &stats),
+            positions.as_ref().map(|(s, r)| (s.as_str(), r.as_slice())),
+        );
+        write_compare_report(dir, &specs, &models, &stats, args.min_radius, tables)?;
         eprintln!("report written to {}", dir.join("report.html").display());
     }
     Ok(())
@@ -296,6 +304,7 @@ fn write_compare_report(
     models: &[Model],
     stats: &[Stats],
     min_radius: Option<f64>,
+    tables: Vec<artisan_report::Table>,
 ) -> Result<()> {
     let cases: Vec<DesignCase> = specs
         .iter()
@@ -328,11 +337,12 @@ fn write_compare_report(
     write_designs_report(
         dir,
         "Designs compared".into(),
-        "Each design over its own joint workspace with the same weighting rules (SPEC §4, §7 (a)); \
-         ratios to the first design."
+        "Each design over its own joint workspace with the same weighting rules (SPEC §4, §7 (a)), \
+         and over the wrist positions all reach (§7 (b)); ratios to the first design."
             .into(),
         &cases,
         stats,
+        tables,
         figures,
         Vec::new(),
         settings,

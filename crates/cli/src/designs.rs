@@ -10,7 +10,7 @@ use artisan_dynamics::Model;
 use artisan_opspace::{CostWeights, Settings};
 use artisan_report::{
     acceleration_figure, conditioning_figure, distribution_figure, inertia_figure,
-    AccelerationMeasure, Figure, ParameterRow, Report,
+    AccelerationMeasure, Figure, ParameterRow, Report, Table,
 };
 use artisan_workspace::{integrate, Options, Sampler, Stats, Weight};
 use std::path::Path;
@@ -116,6 +116,7 @@ pub fn write_designs_report(
     summary: String,
     cases: &[DesignCase],
     stats: &[Stats],
+    tables: Vec<Table>,
     mut figures: Vec<Figure>,
     parameters: Vec<ParameterRow>,
     settings: Vec<(String, String)>,
@@ -133,6 +134,7 @@ pub fn write_designs_report(
                           fraction of the weight where the metric is infinite (left out of its \
                           other statistics)."
             .into(),
+        tables,
         figures,
         settings,
         command: command_line(),
@@ -141,4 +143,78 @@ pub fn write_designs_report(
         anyhow::Error::new(crate::OutputError(std::io::Error::other(e.to_string())))
     })?;
     Ok(())
+}
+
+/// A comparison as a report table: one row per (label, unit, value per design), the values and
+/// their ratios to the first design with four significant digits.
+pub fn comparison_report_table(
+    title: &str,
+    note: String,
+    names: &[String],
+    rows: &[(String, String, Vec<f64>)],
+) -> Table {
+    let mut head = vec![String::new(), "unit".to_string()];
+    head.extend(names.iter().cloned());
+    head.extend(names.iter().skip(1).map(|n| format!("{n} / {}", names[0])));
+    let num = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.4}")
+        } else {
+            "–".to_string()
+        }
+    };
+    let mut cells = vec![head];
+    for (label, unit, values) in rows {
+        let mut r = vec![label.clone(), unit.clone()];
+        r.extend(values.iter().map(|&v| num(v)));
+        r.extend(values.iter().skip(1).map(|&v| num(v / values[0])));
+        cells.push(r);
+    }
+    Table {
+        title: title.to_string(),
+        note,
+        cells,
+    }
+}
+
+/// The report tables of a comparison: (a) over each design's own joint workspace from
+/// `rows` (one per design), and (b) over common positions when given (its statement, rows).
+pub fn comparison_tables(
+    names: &[String],
+    rows: &[artisan_analysis::results::ComparisonRow],
+    positions: Option<(&str, &[artisan_analysis::positions::PositionRow])>,
+) -> Vec<Table> {
+    use artisan_analysis::results::COMPARISON_ROWS;
+    let a: Vec<(String, String, Vec<f64>)> = COMPARISON_ROWS
+        .iter()
+        .enumerate()
+        .map(|(k, (label, metric, _))| {
+            (
+                label.to_string(),
+                metric.def().unit.to_string(),
+                rows.iter().map(|r| r.values[k]).collect(),
+            )
+        })
+        .collect();
+    let mut out = vec![comparison_report_table(
+        "Comparison (a): each design over its own joint workspace",
+        "SPEC §7 (a): the weighted statistics of the table above, with the ratios to the first \
+         design."
+            .into(),
+        names,
+        &a,
+    )];
+    if let Some((statement, rows)) = positions {
+        let b: Vec<(String, String, Vec<f64>)> = rows
+            .iter()
+            .map(|r| (r.label.clone(), r.unit.clone(), r.values.clone()))
+            .collect();
+        out.push(comparison_report_table(
+            "Comparison (b): common wrist positions",
+            format!("SPEC §7 (b): {statement}."),
+            names,
+            &b,
+        ));
+    }
+    out
 }

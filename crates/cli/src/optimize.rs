@@ -696,13 +696,16 @@ fn compare_and_report(
         format!("{}: design optimization", design.file.name),
         format!(
             "{}. The baselines, the preliminary design and the optimized one, each over its own \
-             joint workspace (ratios to the first); the cost C = Σ wᵢ Cᵢ of SPEC §4 minimized in \
-             {} SQP steps (SPEC §6).",
+             joint workspace (a) and over the wrist positions all reach (b), with ratios to the \
+             first; the cost C = Σ wᵢ Cᵢ of SPEC §4 ({} form) minimized in {} SQP steps (SPEC \
+             §6).",
             design.file.description.trim_end_matches('.'),
+            form_name(design.file.cost.form),
             result.steps.len()
         ),
         &cases,
         &stats,
+        crate::designs::comparison_tables(&names, &rows, Some((&statement, &pos_rows))),
         figures,
         parameters,
         settings,

@@ -107,6 +107,7 @@ fn main() -> Result<()> {
         }],
         statistics: Vec::new(),
         statistics_note: String::new(),
+        tables: Vec::new(),
         figures: vec![
             inertia_figure(&designs)?.0,
             acceleration_figure(&designs, AccelerationMeasure::AMin)?.0,

@@ -20,7 +20,7 @@ pub use figures::{
     acceleration_figure, conditioning_figure, distribution_figure, front_figure, inertia_figure,
     optimization_figure, AccelerationMeasure, Figure, FrontPoint, SpatialScale,
 };
-pub use report::{render_html, render_markdown, write_atomic, write_report, Report};
+pub use report::{render_html, render_markdown, write_atomic, write_report, Report, Table};
 
 /// Errors of the crate.
 #[derive(Debug)]

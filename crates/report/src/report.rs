@@ -21,12 +21,25 @@ pub struct Report {
     pub statistics: Vec<MetricRow>,
     /// Over what the statistics are taken (e.g. "each arm's joint workspace, weight w(q)").
     pub statistics_note: String,
+    /// Further tables after the statistics (e.g. comparisons), in order.
+    pub tables: Vec<Table>,
     /// The figures, in order (each written as `{id}.svg`).
     pub figures: Vec<Figure>,
     /// Settings used, as (name, value) pairs.
     pub settings: Vec<(String, String)>,
     /// The shell command that regenerates the report.
     pub command: String,
+}
+
+/// A table of preformatted cells with a heading and a note.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Table {
+    /// Heading.
+    pub title: String,
+    /// What the table shows (a paragraph under the heading).
+    pub note: String,
+    /// Rows of cells, the header row first; every row as long as the header.
+    pub cells: Vec<Vec<String>>,
 }
 
 fn esc(s: &str) -> String {
@@ -239,6 +252,10 @@ pub fn render_html(r: &Report) -> String {
         );
         html_table(&mut o, &stats_cells(r));
     }
+    for t in r.tables.iter().filter(|t| !t.cells.is_empty()) {
+        let _ = writeln!(o, "<h2>{}</h2>\n<p>{}</p>", esc(&t.title), esc(&t.note));
+        html_table(&mut o, &t.cells);
+    }
     if !r.figures.is_empty() {
         o.push_str("<h2>Figures</h2>\n");
     }
@@ -285,6 +302,11 @@ pub fn render_markdown(r: &Report) -> String {
     if !r.statistics.is_empty() {
         let _ = write!(o, "## Metric statistics\n\n{}\n\n", r.statistics_note);
         md_table(&mut o, &stats_cells(r));
+        o.push('\n');
+    }
+    for t in r.tables.iter().filter(|t| !t.cells.is_empty()) {
+        let _ = write!(o, "## {}\n\n{}\n\n", t.title, t.note);
+        md_table(&mut o, &t.cells);
         o.push('\n');
     }
     if !r.figures.is_empty() {

@@ -272,6 +272,7 @@ fn report_has_no_script_and_references_only_files_it_wrote() {
             ],
         }],
         statistics_note: "joint workspace".into(),
+        tables: Vec::new(),
         figures: vec![
             inertia_figure(&designs).unwrap().0,
             acceleration_figure(&designs, AccelerationMeasure::AMin)
