@@ -32,6 +32,7 @@ pub(super) struct SingularityTest<T> {
 /// Reads the task rows of J (scratch); writes, when the bound does not certify,
 /// `out.sigma_j`, `out.conditioning`, `out.kappa_j`, `computed.conditioning` and the flags
 /// `task_exceeds_joints`, `kinematic_singularity`.
+#[inline(always)] // the Λ-alone path, see `evaluate`
 pub(super) fn test_from_jacobian<T: Scalar, const M: usize>(
     out: &mut Metrics<T, M>,
     test: &SingularityTest<T>,

@@ -14,6 +14,7 @@ use nalgebra::SMatrix;
 /// `data.mass_cholesky`, `data.mass_cholesky_inv_diag`, the scratch `y`, `out.lambda_inv` and,
 /// with `with_et`, `out.et`. `false` when A is not positive definite (then only the factor is
 /// written, and it is not usable).
+#[inline(always)] // the Λ-alone path, see `evaluate`
 pub(super) fn lambda_inverse<T: Scalar, const M: usize>(
     data: &mut Data<T>,
     out: &mut Metrics<T, M>,
@@ -65,6 +66,7 @@ pub(super) fn lambda_inverse<T: Scalar, const M: usize>(
 /// writes `out.lambda`, `out.mean_effective_inertia` and `computed.lambda`. `false` when the
 /// configuration is singular: Λ⁻¹ is not positive definite, or the deferred test flags it (its
 /// flag and the singular values of WJ are then written).
+#[inline(always)] // the Λ-alone path, see `evaluate`
 pub(super) fn lambda<T: Scalar, const M: usize>(
     model: &Model<T>,
     data: &Data<T>,

@@ -363,6 +363,7 @@ fn w_row<T: Scalar>(row: usize, length: T) -> T {
 /// The task rows of J into the scratch (`jrows`, one m-vector per joint).
 ///
 /// Reads `data.jacobian` (from [`jacobian`]).
+#[inline(always)] // the Λ-alone path, see `evaluate`
 fn task_rows<T: Scalar, const M: usize>(data: &Data<T>, out: &mut Metrics<T, M>) {
     let all_rows = (0..M).all(|a| out.rows[a] == a);
     for i in 0..out.scratch.jrows.len() {
@@ -419,6 +420,9 @@ pub fn evaluate<T: Scalar, const M: usize>(
         crba(model, data);
     }
     jacobian(model, data, &point);
+    // The groups on the path of Λ alone (the task rows, the test before Λ, Λ⁻¹ and Λ) are
+    // inlined here: callgrind, Λ alone per configuration 5 043 / 3 819 / 8 550 instructions
+    // (ARTISAN-like, PUMA wrist locked, PUMA 6-D) against 5 082 / 3 860 / 8 538 as calls.
     task_rows(data, out);
     // Conditioning of WJ: exact singular values when asked for or when a cheap bound cannot
     // certify σ_min/σ_max ≥ the threshold. For m ≤ 3 (and whenever Λ is not computed) the
