@@ -3,7 +3,6 @@
 //! constraint), one cost + gradient evaluation (forward mode, every parameter free), the same
 //! two with the task form of the cost, and the whole `optimize` study.
 
-use artisan_opspace::CostWeights;
 use artisan_study::{calibrate, run_study, Design, Evaluator, IterationRow};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
@@ -17,15 +16,7 @@ fn design() -> Design {
 fn bench_eval(c: &mut Criterion) {
     let d = design();
     let cal = calibrate(&d).unwrap();
-    let ev = Evaluator::new(
-        &d,
-        None,
-        CostWeights {
-            alpha: cal.alpha,
-            w: cal.w,
-        },
-    )
-    .unwrap();
+    let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
     let eta = d.start();
     let free: Vec<usize> = (0..d.dim()).collect();
     let mut g = c.benchmark_group("study");
@@ -37,15 +28,7 @@ fn bench_eval(c: &mut Criterion) {
     // The same design with the task form of the cost (its default grid and configurations).
     let mut task = d.clone();
     task.file.cost.form = artisan_study::CostForm::Task;
-    let ev = Evaluator::new(
-        &task,
-        None,
-        CostWeights {
-            alpha: cal.alpha,
-            w: cal.w,
-        },
-    )
-    .unwrap();
+    let ev = Evaluator::new(&task, None, cal.cost_weights()).unwrap();
     g.bench_function("task_form_cost", |b| {
         b.iter(|| ev.values(&eta, [true; 3], false))
     });

@@ -329,7 +329,7 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
                 }
             }
         }
-        let cost_weights = CostWeights { alpha: cal.alpha, w: cal.w };
+        let cost_weights = cal.cost_weights();
         let report_ev = Evaluator::new(&design, None, cost_weights)
             .map_err(|e| anyhow::anyhow!("{e}"))?
             .with_all_metrics();

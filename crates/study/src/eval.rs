@@ -264,12 +264,7 @@ impl<'a> Evaluator<'a> {
         const CHUNK: usize = 32;
         let chunks = self.points.len().div_ceil(CHUNK);
         let shoulder = 1.min(n - 1);
-        let region = self
-            .design
-            .file
-            .workspace
-            .min_radius
-            .map(|r| (r, self.design.file.workspace.blend));
+        let region = self.region();
         let acc: Vec<Acc<T>> = (0..chunks)
             .into_par_iter()
             .map(|c| {
@@ -344,6 +339,13 @@ impl<'a> Evaluator<'a> {
             total.merge(a);
         }
         self.reduce(&total, n)
+    }
+
+    /// The minimum radius about the shoulder and the blend of the weight's task-space factor
+    /// (m), when the design keeps one.
+    pub(crate) fn region(&self) -> Option<(f64, f64)> {
+        let w = &self.design.file.workspace;
+        w.min_radius.map(|r| (r, w.blend))
     }
 
     /// The workspace values from the sums over every sample.

@@ -24,6 +24,16 @@ pub struct Calibration {
     pub off: Vec<String>,
 }
 
+impl Calibration {
+    /// The α and w of the cost.
+    pub fn cost_weights(&self) -> CostWeights {
+        CostWeights {
+            alpha: self.alpha,
+            w: self.w,
+        }
+    }
+}
+
 /// One SQP iteration as reported.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct IterationRow {
@@ -395,10 +405,7 @@ pub fn run_study(
     stop: &AtomicBool,
     resume: Option<Checkpoint>,
 ) -> Result<(StudyResult, Option<Checkpoint>), StudyError> {
-    let weights = CostWeights {
-        alpha: calibration.alpha,
-        w: calibration.w,
-    };
+    let weights = calibration.cost_weights();
     let ev = Evaluator::new(design, None, weights)?;
     let mut eta = design.start();
     let start_values = ev.values(&eta, [true; 3], false);

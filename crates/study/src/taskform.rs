@@ -191,12 +191,7 @@ impl Evaluator<'_> {
             .filter(|&i| terms[i] && self.weights.w[i] != 0.0)
             .map(|i| (i, self.weights.w[i]))
             .collect();
-        let region = self
-            .design
-            .file
-            .workspace
-            .min_radius
-            .map(|r| (r, self.design.file.workspace.blend));
+        let region = self.region();
         let point = Vector3::from(self.settings.point.map(lit::<T>));
         let shoulder = 1.min(n - 1);
         let acc: Vec<Acc<T>> = (0..task.positions())

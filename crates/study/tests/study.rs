@@ -29,15 +29,7 @@ fn planar_split_matches_a_dense_scan() {
     .unwrap()
     .0;
     assert!(res.converged, "{:?}", res.steps[0].status);
-    let ev = Evaluator::new(
-        &d,
-        None,
-        artisan_opspace::CostWeights {
-            alpha: cal.alpha,
-            w: cal.w,
-        },
-    )
-    .unwrap();
+    let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
     let f = |l1: f64| ev.values(&[l1, 1.8 - l1], [true, false, false], false).cost;
     let scan: Vec<(f64, f64)> = (0..=120)
         .map(|k| 0.3 + 1.2 * k as f64 / 120.0)
@@ -75,15 +67,7 @@ fn planar_split_matches_a_dense_scan() {
 fn gradients_match_central_differences() {
     let d = design("planar2r_all.toml");
     let cal = calibrate(&d).unwrap();
-    let ev = Evaluator::new(
-        &d,
-        None,
-        artisan_opspace::CostWeights {
-            alpha: cal.alpha,
-            w: cal.w,
-        },
-    )
-    .unwrap();
+    let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
     let eta = d.start();
     let free: Vec<usize> = (0..d.dim()).collect();
     let terms = [true, true, true];
@@ -225,10 +209,7 @@ uniformity = {{ metric = "kappa_E0", weight = 0.5 }}
     let p = dir.path().join("reloaded.toml");
     std::fs::write(&p, text).unwrap();
     let d2 = Design::from_file(&p).unwrap();
-    let w = artisan_opspace::CostWeights {
-        alpha: cal.alpha,
-        w: cal.w,
-    };
+    let w = cal.cost_weights();
     let ev1 = Evaluator::new(&d, None, w).unwrap();
     let ev2 = Evaluator::new(&d2, None, w).unwrap();
     let step = d.steps.last().unwrap();
@@ -360,15 +341,7 @@ fn every_constraint_kind_is_active_at_some_optimum() {
             p.lower
         };
         let cal = calibrate(&loose).unwrap();
-        let ev = Evaluator::new(
-            &loose,
-            None,
-            artisan_opspace::CostWeights {
-                alpha: cal.alpha,
-                w: cal.w,
-            },
-        )
-        .unwrap();
+        let ev = Evaluator::new(&loose, None, cal.cost_weights()).unwrap();
         let row = loose.constraints.len() - 1;
         let g_opt = ev.values(&free.end, [true, true, false], false).constraints[row];
         let g_far = ev.values(&[far], [true, true, false], false).constraints[row];
@@ -414,10 +387,7 @@ fn artisan4_task_form() -> Design {
 fn task_form_gradients_match_central_differences() {
     let d = artisan4_task_form();
     let cal = calibrate(&d).unwrap();
-    let weights = artisan_opspace::CostWeights {
-        alpha: cal.alpha,
-        w: cal.w,
-    };
+    let weights = cal.cost_weights();
     let ev = Evaluator::new(&d, None, weights).unwrap();
     let (positions, configurations) = ev.task_form_size().unwrap();
     assert!(
@@ -455,10 +425,7 @@ fn task_form_gradients_match_central_differences() {
 fn task_form_picks_the_best_configuration() {
     let d = artisan4_task_form();
     let cal = calibrate(&d).unwrap();
-    let weights = artisan_opspace::CostWeights {
-        alpha: cal.alpha,
-        w: cal.w,
-    };
+    let weights = cal.cost_weights();
     let task = Evaluator::new(&d, None, weights).unwrap();
     let joint = Evaluator::new(&d, None, weights).unwrap().joint_form();
     let eta = d.start();
