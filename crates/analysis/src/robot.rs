@@ -3,7 +3,7 @@
 
 use artisan_dynamics::{Data, Model};
 use artisan_opspace::{
-    evaluate, CostWeights, Metrics, Request, Settings, METRICS, METRICS_REQUEST,
+    evaluate, write_values, CostWeights, Metrics, Request, Settings, METRICS, METRICS_REQUEST,
 };
 use artisan_workspace::{smoothstep, Domain, Integrand, Result, SampleInfo, Stats};
 
@@ -73,9 +73,7 @@ pub struct RobotScratch<const M: usize> {
 /// Writes the values of [`METRICS`] of an evaluated buffer into `out`, in table order (+∞
 /// stays +∞: the integrator counts it per metric).
 pub fn write_metrics<const M: usize>(m: &Metrics<f64, M>, out: &mut [f64]) {
-    for (d, o) in METRICS.iter().zip(out.iter_mut()) {
-        *o = d.value(m);
-    }
+    write_values(m, out);
 }
 
 /// What the bundle of [`METRICS`] needs (no μ, no J̄, no eigenvectors).

@@ -22,4 +22,4 @@ pub use metrics::{
 pub use settings::{CostWeights, GravityBound, InvalidSetting, Norm, Request, Settings};
 
 mod table;
-pub use table::{metric, union, MetricDef, MetricId, METRICS, METRICS_REQUEST};
+pub use table::{metric, union, write_values, MetricDef, MetricId, METRICS, METRICS_REQUEST};

@@ -165,6 +165,17 @@ macro_rules! metric_table {
             },
         )+];
 
+        /// Every metric's value in an evaluated buffer, in table order, into the first
+        /// `METRICS.len()` entries of `out` (one store per metric, no lookup).
+        #[inline]
+        pub fn write_values<T: Scalar, const M: usize>(m: &Metrics<T, M>, out: &mut [T]) {
+            let out = &mut out[..METRICS.len()];
+            $(out[MetricId::$id as usize] = {
+                let $m = m;
+                $value
+            };)+
+        }
+
         impl MetricId {
             /// Its value in an evaluated buffer, in any scalar.
             #[inline]
