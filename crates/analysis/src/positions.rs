@@ -13,7 +13,7 @@
 //! A position is common when every design has, there, a finite value of every compared
 //! metric and it is at least `min_radius` from the design's [`shoulder`].
 
-use crate::robot::robot_request;
+use crate::robot::{rest_value, robot_request};
 use crate::taskmap::{metric_index, reach_bound, reaching_configurations, TaskMapOptions};
 use artisan_dynamics::{forward_kinematics, Data, Model};
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings, METRICS};
@@ -62,29 +62,33 @@ pub type Summary = [f64; 3];
 /// chain) at q = 0, each joint clamped into its limits, m. The minimum-radius rule of every
 /// comparison and of the design study measures from it.
 pub fn shoulder(model: &Model) -> [f64; 3] {
-    let (_, data) = at_zero(model);
-    data.bodies[1.min(model.nq().saturating_sub(1))]
+    shoulder_of(model, &at_rest(model))
+}
+
+fn shoulder_of(model: &Model, rest: &Data) -> [f64; 3] {
+    rest.bodies[1.min(model.nq().saturating_sub(1))]
         .translation
         .into()
 }
 
-fn at_zero(model: &Model) -> (Vec<f64>, Data) {
+/// The forward kinematics at q = 0 with each joint clamped into its limits.
+fn at_rest(model: &Model) -> Data {
     let q: Vec<f64> = model
         .joints()
         .iter()
-        .map(|j| 0.0f64.clamp(j.lower, j.upper))
+        .map(|j| rest_value(j.lower, j.upper))
         .collect();
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &q);
-    (q, data)
+    data
 }
 
 /// The world frame of a design's grid: the x and z of its [`shoulder`] and the world y of
 /// the operational point at q = 0, which fixes the vertical arm plane, m.
 pub fn arm_frame(model: &Model, settings: &Settings) -> [f64; 3] {
-    let (_, data) = at_zero(model);
-    let s = shoulder(model);
-    let (p, _) = artisan_dynamics::operational_frame(model, &data, &settings.point.into());
+    let rest = at_rest(model);
+    let s = shoulder_of(model, &rest);
+    let (p, _) = artisan_dynamics::operational_frame(model, &rest, &settings.point.into());
     [s[0], p.y, s[2]]
 }
 
@@ -282,29 +286,12 @@ pub fn position_rows(c: &CommonPositions) -> Vec<PositionRow> {
 
 /// The table of [`position_rows`] with ratios to the first design.
 pub fn position_table(names: &[String], c: &CommonPositions, rows: &[PositionRow]) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::new();
     let head = format!("(b) {} common positions", c.common.len());
-    let _ = write!(s, "{head:<37} {:>6}", "unit");
-    for n in names {
-        let _ = write!(s, " {:>14}", n.chars().take(14).collect::<String>());
-    }
-    let ratio_head = format!("/{}", names[0].chars().take(11).collect::<String>());
-    for _ in 1..names.len() {
-        let _ = write!(s, " {ratio_head:>12}");
-    }
-    let _ = writeln!(s);
-    for r in rows {
-        let _ = write!(s, "{:<37} {:>6}", r.label, r.unit);
-        for v in &r.values {
-            let _ = write!(s, " {v:>14.5}");
-        }
-        for v in r.values.iter().skip(1) {
-            let _ = write!(s, " {:>12.3}", v / r.values[0]);
-        }
-        let _ = writeln!(s);
-    }
-    s
+    let rows: Vec<(&str, &str, &[f64])> = rows
+        .iter()
+        .map(|r| (r.label.as_str(), r.unit.as_str(), r.values.as_slice()))
+        .collect();
+    crate::results::ratio_table(&head, 37, names, &rows)
 }
 
 /// What the comparison over positions is, in words (grid, rules, sampling).

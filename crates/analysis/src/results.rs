@@ -292,3 +292,38 @@ pub fn comparison_rows(names: &[String], stats: &[Stats]) -> Vec<ComparisonRow> 
         })
         .collect()
 }
+
+/// A plain-text comparison table: the heading `head` over the label column (`width`
+/// characters), a unit column, one column per design (names cut to 14 characters) and one
+/// ratio column per design after the first, over the first; each row is (label, unit, one
+/// value per design).
+pub fn ratio_table(
+    head: &str,
+    width: usize,
+    names: &[String],
+    rows: &[(&str, &str, &[f64])],
+) -> String {
+    use std::fmt::Write as _;
+    let cut = |n: &str, k: usize| n.chars().take(k).collect::<String>();
+    let mut s = String::new();
+    let _ = write!(s, "{head:<width$} {:>6}", "unit");
+    for n in names {
+        let _ = write!(s, " {:>14}", cut(n, 14));
+    }
+    let ratio_head = format!("/{}", cut(&names[0], 11));
+    for _ in 1..names.len() {
+        let _ = write!(s, " {ratio_head:>12}");
+    }
+    let _ = writeln!(s);
+    for &(label, unit, values) in rows {
+        let _ = write!(s, "{label:<width$} {unit:>6}");
+        for v in values {
+            let _ = write!(s, " {v:>14.5}");
+        }
+        for v in values.iter().skip(1) {
+            let _ = write!(s, " {:>12.3}", v / values[0]);
+        }
+        let _ = writeln!(s);
+    }
+    s
+}

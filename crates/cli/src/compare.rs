@@ -180,32 +180,21 @@ pub fn spec_model(spec: &DesignSpec) -> Result<Model> {
 /// The comparison table: per design the metrics of SPEC §7 and their ratios to the first.
 pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
     use std::fmt::Write as _;
-    let mut s = String::new();
-    let _ = write!(s, "{:<30} {:>6}", "(a) own joint workspace", "unit");
-    for n in names {
-        let _ = write!(s, " {:>14}", truncate(n, 14));
-    }
-    // One ratio column per design after the first, each over the first.
-    let ratio_head = format!("/{}", truncate(&names[0], 11));
-    for _ in 1..names.len() {
-        let _ = write!(s, " {ratio_head:>12}");
-    }
-    let _ = writeln!(s);
-    for &(label, id, f) in &COMPARISON_ROWS {
-        let d = id.def();
-        let _ = write!(s, "{label:<30} {:>6}", d.unit);
-        let vals: Vec<f64> = stats
-            .iter()
-            .map(|st| st.metric(d.name).map_or(f64::NAN, f))
-            .collect();
-        for v in &vals {
-            let _ = write!(s, " {v:>14.5}");
-        }
-        for v in vals.iter().skip(1) {
-            let _ = write!(s, " {:>12.3}", v / vals[0]);
-        }
-        let _ = writeln!(s);
-    }
+    let values: Vec<Vec<f64>> = COMPARISON_ROWS
+        .iter()
+        .map(|&(_, id, f)| {
+            stats
+                .iter()
+                .map(|st| st.metric(id.def().name).map_or(f64::NAN, f))
+                .collect()
+        })
+        .collect();
+    let rows: Vec<(&str, &str, &[f64])> = COMPARISON_ROWS
+        .iter()
+        .zip(&values)
+        .map(|(&(label, id, _), v)| (label, id.def().unit, v.as_slice()))
+        .collect();
+    let mut s = artisan_analysis::results::ratio_table("(a) own joint workspace", 30, names, &rows);
     // The error estimate of the means: one standard error from the independent scrambles.
     let _ = write!(s, "{:<37}", "largest standard error of a mean");
     for st in stats {
@@ -218,10 +207,6 @@ pub fn comparison_table(names: &[String], stats: &[Stats]) -> String {
     }
     let _ = writeln!(s);
     s
-}
-
-fn truncate(s: &str, n: usize) -> String {
-    s.chars().take(n).collect()
 }
 
 /// Statistics of several designs over their own workspaces with the same weighting rules.

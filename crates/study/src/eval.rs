@@ -302,9 +302,7 @@ impl<'a> Evaluator<'a> {
                         gravity(model, &mut data);
                     }
                     for i in 0..n {
-                        let (s, c0) = self.lse[i];
-                        let t = (data.gravity[i].abs() - lit(c0)) / lit(s);
-                        a.lse[i] += t.exp();
+                        a.lse[i] += self.lse_term(i, data.gravity[i]);
                     }
                     if lf == 0.0 {
                         continue;
@@ -346,6 +344,13 @@ impl<'a> Evaluator<'a> {
     pub(crate) fn region(&self) -> Option<(f64, f64)> {
         let w = &self.design.file.workspace;
         w.min_radius.map(|r| (r, w.blend))
+    }
+
+    /// The term exp((|g_i| − c_i)/s_i) of joint i's log-sum-exp smooth maximum of |g_i|.
+    #[inline]
+    pub(crate) fn lse_term<T: Scalar>(&self, i: usize, g: T) -> T {
+        let (s, c0) = self.lse[i];
+        ((g.abs() - lit(c0)) / lit(s)).exp()
     }
 
     /// The workspace values from the sums over every sample.

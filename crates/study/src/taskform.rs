@@ -24,7 +24,7 @@
 
 use crate::eval::{scalar_re, smooth, Acc, Evaluator, Lane, WorkspaceValues, METRICS};
 use crate::StudyError;
-use artisan_analysis::positions::{arm_frame, shoulder};
+use artisan_analysis::positions::{arm_frame, shoulder, with_ranges};
 use artisan_analysis::taskmap::{reach_bound, reaching_configurations, TaskMapOptions};
 use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model};
 use artisan_opspace::{evaluate, Metrics};
@@ -53,11 +53,7 @@ impl TaskSamples {
     pub(crate) fn new(ev: &Evaluator) -> Result<Self, StudyError> {
         let design = ev.design;
         let file = &design.file;
-        let mut model = design.model::<f64>(&design.start());
-        for (j, r) in model.joints_mut().iter_mut().zip(&design.ranges) {
-            j.lower = r[0];
-            j.upper = r[1];
-        }
+        let model = with_ranges(&design.model::<f64>(&design.start()), Some(&design.ranges));
         let n = model.nq();
         let frame = arm_frame(&model, &ev.settings);
         let reach = reach_bound(&model, &ev.settings);
@@ -315,9 +311,8 @@ impl Evaluator<'_> {
                     }
                     forward_kinematics(model, &mut data, &q);
                     gravity(model, &mut data);
-                    for ((si, &(sc, c0)), g) in s.iter_mut().zip(&self.lse).zip(data.gravity.iter())
-                    {
-                        *si += ((g.abs() - lit(c0)) / lit(sc)).exp();
+                    for (i, si) in s.iter_mut().enumerate() {
+                        *si += self.lse_term(i, data.gravity[i]);
                     }
                     (data, q, s)
                 },

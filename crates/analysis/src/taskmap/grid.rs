@@ -1,7 +1,6 @@
 //! The plane of operational-point positions a task map covers.
 
-use crate::robot::rest_value;
-use artisan_dynamics::{forward_kinematics, Data, JointKind, Model};
+use artisan_dynamics::{JointKind, Model};
 use artisan_opspace::Settings;
 use artisan_workspace::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -62,15 +61,8 @@ impl PlaneGrid {
     /// y0 = the world y of the operational point at q = 0 (each joint clamped into its
     /// limits): 0 for ARTISAN and the planar 2R arm, the shoulder offset for the PUMA 560.
     pub fn arm_plane(model: &Model, settings: &Settings, n: usize) -> Self {
-        let q: Vec<f64> = model
-            .joints()
-            .iter()
-            .map(|j| rest_value(j.lower, j.upper))
-            .collect();
-        let mut data = Data::new(model);
-        forward_kinematics(model, &mut data, &q);
-        let (p, _) = artisan_dynamics::operational_frame(model, &data, &settings.point.into());
-        Self::covering_reach(model, settings, p.y, n)
+        let y0 = crate::positions::arm_frame(model, settings)[1];
+        Self::covering_reach(model, settings, y0, n)
     }
 
     /// Number of points.
