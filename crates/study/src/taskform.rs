@@ -193,19 +193,35 @@ impl Evaluator<'_> {
         let acc: Vec<Acc<T>> = (0..task.positions())
             .into_par_iter()
             .map_init(
-                || {
-                    (
-                        Data::new(model),
-                        Metrics::<T, 3>::new(model),
-                        vec![T::zero(); n],
-                        vec![T::zero(); n],
-                    )
+                || Worker {
+                    data: Data::new(model),
+                    m: Metrics::<T, 3>::new(model),
+                    q: vec![T::zero(); n],
+                    zero: vec![T::zero(); n],
+                    w: Vec::new(),
+                    c: Vec::new(),
+                    values: Vec::new(),
+                    e: Vec::new(),
                 },
-                |(data, m, q, zero), p| {
+                |wk, p| {
+                    let Worker {
+                        data,
+                        m,
+                        q,
+                        zero,
+                        w: ws,
+                        c: cs,
+                        values,
+                        e,
+                    } = wk;
                     let mut a = Acc::new(nm, n);
                     let target = Vector3::from(task.targets[p].map(lit::<T>));
-                    // Per configuration: weight, cost, values.
-                    let mut rows: Vec<(T, T, Vec<T>)> = Vec::new();
+                    // The configurations with a finite cost: weight, cost, values (nv each);
+                    // the others only count.
+                    ws.clear();
+                    cs.clear();
+                    values.clear();
+                    let (mut w_infinite, mut n_infinite) = (T::zero(), 0usize);
                     for seed in task.seeds[p].chunks_exact(n) {
                         for (qi, &x) in q.iter_mut().zip(seed) {
                             *qi = lit(x);
@@ -238,23 +254,29 @@ impl Evaluator<'_> {
                         }
                         let c = on
                             .iter()
-                            .fold(T::zero(), |s, &(i, wi)| s + m.cost_terms[i] * lit(wi));
-                        let mut values = vec![T::zero(); nv];
-                        for (k, need) in self.needed.iter().enumerate() {
-                            if *need {
-                                values[k] = METRICS[k].value(m);
-                            }
+                            .fold(T::zero(), |s, &(i, wi)| s + m.cost_terms[i] * lit(wi))
+                            .finite_derivative();
+                        let w = w.finite_derivative();
+                        if !c.is_finite() {
+                            w_infinite += w;
+                            n_infinite += 1;
+                            continue;
                         }
-                        values[nm..].copy_from_slice(&m.cost_terms);
-                        rows.push((w.finite_derivative(), c.finite_derivative(), values));
+                        ws.push(w);
+                        cs.push(c);
+                        for (k, need) in self.needed.iter().enumerate() {
+                            values.push(if *need {
+                                METRICS[k].value(m)
+                            } else {
+                                T::zero()
+                            });
+                        }
+                        values.extend_from_slice(&m.cost_terms);
                     }
-                    let finite: Vec<&(T, T, Vec<T>)> =
-                        rows.iter().filter(|r| r.1.is_finite()).collect();
-                    if finite.is_empty() {
-                        if !rows.is_empty() {
+                    if ws.is_empty() {
+                        if n_infinite > 0 {
                             // Every configuration has an infinite cost: so has the position.
-                            let w = rows.iter().fold(T::zero(), |s, r| s + r.0)
-                                / lit(rows.len() as f64);
+                            let w = w_infinite / lit(n_infinite as f64);
                             for i in 0..3 {
                                 a.add(nm + i, w, lit(f64::INFINITY));
                             }
@@ -262,32 +284,38 @@ impl Evaluator<'_> {
                         }
                         return a;
                     }
-                    let sw = finite.iter().fold(T::zero(), |s, r| s + r.0);
-                    let mean_c = finite.iter().fold(T::zero(), |s, r| s + r.0 * r.1) / sw;
+                    let sw = ws.iter().fold(T::zero(), |s, &w| s + w);
+                    let mean_c = ws
+                        .iter()
+                        .zip(cs.iter())
+                        .fold(T::zero(), |s, (&w, &c)| s + w * c)
+                        / sw;
                     let tau = mean_c.abs() * lit(task.temperature) + lit(1e-300);
-                    let c_min = finite
+                    let c_min = cs
                         .iter()
-                        .map(|r| scalar_re(r.1))
+                        .map(|&c| scalar_re(c))
                         .fold(f64::INFINITY, f64::min);
-                    let e: Vec<T> = finite
-                        .iter()
-                        .map(|r| r.0 * (-(r.1 - lit(c_min)) / tau).exp())
-                        .collect();
+                    e.clear();
+                    e.extend(
+                        ws.iter()
+                            .zip(cs.iter())
+                            .map(|(&w, &c)| w * (-(c - lit(c_min)) / tau).exp()),
+                    );
                     let z = e.iter().fold(T::zero(), |s, &x| s + x);
-                    let weight = finite
+                    let weight = ws
                         .iter()
-                        .zip(&e)
-                        .fold(T::zero(), |s, (r, &x)| s + x * r.0)
+                        .zip(e.iter())
+                        .fold(T::zero(), |s, (&w, &x)| s + x * w)
                         / z;
                     a.sw_all += weight.finite_derivative();
                     for i in 0..nv {
                         if i < nm && !self.needed[i] {
                             continue;
                         }
-                        let x = finite
-                            .iter()
-                            .zip(&e)
-                            .fold(T::zero(), |s, (r, &pk)| s + pk * r.2[i])
+                        let x = values
+                            .chunks_exact(nv)
+                            .zip(e.iter())
+                            .fold(T::zero(), |s, (v, &pk)| s + pk * v[i])
                             / z;
                         a.add(i, weight, x);
                     }
@@ -343,6 +371,19 @@ impl TaskSamples {
         }
         f
     }
+}
+
+/// Per-worker scratch of the task form: kinematics, metrics, and the buffers of one
+/// position's configurations (reused, so a position allocates nothing but its sums).
+struct Worker<T: Lane> {
+    data: Data<T>,
+    m: Metrics<T, 3>,
+    q: Vec<T>,
+    zero: Vec<T>,
+    w: Vec<T>,
+    c: Vec<T>,
+    values: Vec<T>,
+    e: Vec<T>,
 }
 
 /// Carries `q` onto `target` (world, m) by [`PROJECTION_STEPS`] minimum-norm Gauss-Newton
