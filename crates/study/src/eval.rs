@@ -1,7 +1,8 @@
 //! The workspace cost and the constraints of a design at η, in any scalar: `f64` for values,
-//! dual vectors for exact gradients (forward mode, up to [`LANES`] directions per pass). The
-//! sample points are fixed (common random numbers) and the weight w(q, η) is differentiated
-//! with the rest, so the mean Σ w C / Σ w carries the quotient rule.
+//! dual vectors for exact gradients (forward mode, up to [`LANES`] directions per pass), and
+//! for the designs the module `adjoint` covers, the same gradients by adjoints over one f64
+//! pass. The sample points are fixed (common random numbers) and the weight w(q, η) is
+//! differentiated with the rest, so the mean Σ w C / Σ w carries the quotient rule.
 
 use crate::design::{ConstrainedQuantity, Design, Sense};
 use crate::file::{Statistic, TaskKind};
@@ -70,6 +71,22 @@ pub struct Values<T> {
     pub cost: T,
     /// Every constraint's value (in its own unit), in design order.
     pub constraints: Vec<T>,
+}
+
+/// One sample point of [`Evaluator::sweep`] after its evaluation.
+pub(crate) struct Sample<'s, T: Scalar, const M: usize> {
+    /// The dynamics at the point (forward kinematics and g(q) always; the rest when the
+    /// point was evaluated).
+    pub(crate) data: &'s Data<T>,
+    /// The metrics at the point (meaningful when it was evaluated, `base > 0`).
+    pub(crate) metrics: &'s Metrics<T, M>,
+    /// The η-independent part of the weight: the joint-limit factor × the sampler's density
+    /// weight (0: the point counts for the gravity maxima only).
+    pub(crate) base: f64,
+    /// w(q, η): `base` × the conditioning band × the task-space factor.
+    pub(crate) weight: T,
+    /// Whether the point counts in the means (evaluated, not singular, w > 0).
+    pub(crate) counts: bool,
 }
 
 /// Evaluates a design over a fixed sample set.
@@ -259,19 +276,34 @@ impl<'a> Evaluator<'a> {
         model: &Model<T>,
         rows: [usize; M],
     ) -> WorkspaceValues<T> {
+        let (total, _) = self.sweep(model, rows, || (), |_, _| {});
+        self.reduce(&total, model.nq())
+    }
+
+    /// Evaluates every sample point in T and sums what the workspace values need; `visit`
+    /// sees each sample after its evaluation (into a per-chunk `X` made by `init`; the chunks'
+    /// `X` come back in point order, so merging them in order is deterministic).
+    pub(crate) fn sweep<T: Lane, const M: usize, X: Send>(
+        &self,
+        model: &Model<T>,
+        rows: [usize; M],
+        init: impl Fn() -> X + Sync,
+        visit: impl Fn(&mut X, &Sample<T, M>) + Sync,
+    ) -> (Acc<T>, Vec<X>) {
         let nm = METRICS.len();
         let n = model.nq();
         const CHUNK: usize = 32;
         let chunks = self.points.len().div_ceil(CHUNK);
         let shoulder = 1.min(n - 1);
         let region = self.region();
-        let acc: Vec<Acc<T>> = (0..chunks)
+        let parts: Vec<(Acc<T>, X)> = (0..chunks)
             .into_par_iter()
             .map(|c| {
                 let mut data = Data::new(model);
                 let mut m = Metrics::<T, M>::with_rows(model, rows);
                 let zero = vec![T::zero(); n];
                 let mut a = Acc::new(nm, n);
+                let mut x = init();
                 let mut q = vec![T::zero(); n];
                 // Whether `evaluate` computes g(q) (every group past Λ does).
                 let r = self.request;
@@ -304,19 +336,30 @@ impl<'a> Evaluator<'a> {
                     for i in 0..n {
                         a.lse[i] += self.lse_term(i, data.gravity[i]);
                     }
-                    if lf == 0.0 {
-                        continue;
-                    }
-                    let mut w: T = lit(lf * self.points.rho[k]);
-                    if let Some((lo, hi)) = self.band {
-                        w *= smooth(m.conditioning, lo, hi);
-                    }
-                    if let Some((r, blend)) = region {
-                        // `evaluate` placed the operational point (its Jacobian step).
-                        let d = (data.op_position - data.bodies[shoulder].translation).norm();
-                        w *= smooth(d, r, r + blend);
-                    }
-                    if m.flags.is_singular() || w <= T::zero() {
+                    let base = lf * self.points.rho[k];
+                    let mut w: T = lit(base);
+                    let counts = lf != 0.0 && {
+                        if let Some((lo, hi)) = self.band {
+                            w *= smooth(m.conditioning, lo, hi);
+                        }
+                        if let Some((r, blend)) = region {
+                            // `evaluate` placed the operational point (its Jacobian step).
+                            let d = (data.op_position - data.bodies[shoulder].translation).norm();
+                            w *= smooth(d, r, r + blend);
+                        }
+                        !m.flags.is_singular() && w > T::zero()
+                    };
+                    visit(
+                        &mut x,
+                        &Sample {
+                            data: &data,
+                            metrics: &m,
+                            base,
+                            weight: w,
+                            counts,
+                        },
+                    );
+                    if !counts {
                         continue;
                     }
                     a.sw_all += w.finite_derivative();
@@ -329,14 +372,16 @@ impl<'a> Evaluator<'a> {
                         }
                     }
                 }
-                a
+                (a, x)
             })
             .collect();
         let mut total = Acc::new(nm, n);
-        for a in &acc {
-            total.merge(a);
+        let mut xs = Vec::with_capacity(parts.len());
+        for (a, x) in parts {
+            total.merge(&a);
+            xs.push(x);
         }
-        self.reduce(&total, n)
+        (total, xs)
     }
 
     /// The minimum radius about the shoulder and the blend of the weight's task-space factor
@@ -417,6 +462,22 @@ impl<'a> Evaluator<'a> {
     /// Objective of a step (its cost terms) and every constraint at η.
     pub fn values<T: Lane>(&self, eta: &[T], terms: [bool; 3], uniformity: bool) -> Values<T> {
         let ws = self.workspace_for(eta, terms);
+        let cost = self.objective(&ws, terms, uniformity);
+        let constraints = self.constraints(eta, &ws);
+        Values {
+            workspace: ws,
+            cost,
+            constraints,
+        }
+    }
+
+    /// The objective Σ wᵢ mean(Cᵢ) over the terms that count (+ the uniformity term).
+    pub(crate) fn objective<T: Scalar>(
+        &self,
+        ws: &WorkspaceValues<T>,
+        terms: [bool; 3],
+        uniformity: bool,
+    ) -> T {
         let mut cost = T::zero();
         for ((&on, &t), &w) in terms.iter().zip(&ws.terms).zip(&self.weights.w) {
             if on && w != 0.0 {
@@ -429,15 +490,10 @@ impl<'a> Evaluator<'a> {
                 cost += ws.std_over_mean[k] * lit(u.weight);
             }
         }
-        let constraints = self.constraints(eta, &ws);
-        Values {
-            workspace: ws,
-            cost,
-            constraints,
-        }
+        cost
     }
 
-    fn constraints<T: Scalar>(&self, eta: &[T], ws: &WorkspaceValues<T>) -> Vec<T> {
+    pub(crate) fn constraints<T: Scalar>(&self, eta: &[T], ws: &WorkspaceValues<T>) -> Vec<T> {
         let d = self.design;
         let parts = d.parts(eta);
         let model = d.layout.model(&parts);
@@ -480,8 +536,27 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Values and the gradient (with respect to the parameters `free`, in that order) of the
-    /// objective and of every constraint: forward mode with [`LANES`] directions per pass.
+    /// objective and of every constraint: by adjoints over the samples where
+    /// [`Evaluator::adjoint_applies`] (the cost of the gradient then barely depends on the
+    /// number of parameters), by forward mode otherwise.
     pub fn values_and_gradients(
+        &self,
+        eta: &[f64],
+        free: &[usize],
+        terms: [bool; 3],
+        uniformity: bool,
+    ) -> (Values<f64>, Vec<f64>, Vec<Vec<f64>>) {
+        if self.adjoint_applies(terms, uniformity) {
+            if let Some(r) = self.adjoint_values_and_gradients(eta, free, terms) {
+                return r;
+            }
+        }
+        self.forward_values_and_gradients(eta, free, terms, uniformity)
+    }
+
+    /// [`Evaluator::values_and_gradients`] by forward mode whatever the design: [`LANES`]
+    /// directions per pass through the whole pipeline.
+    pub fn forward_values_and_gradients(
         &self,
         eta: &[f64],
         free: &[usize],
@@ -492,17 +567,7 @@ impl<'a> Evaluator<'a> {
         let mut jac = vec![vec![0.0; free.len()]; self.design.constraints.len()];
         let mut values = None;
         for (pass, window) in free.chunks(LANES).enumerate() {
-            let x: Vec<DualSVec64<LANES>> = eta
-                .iter()
-                .enumerate()
-                .map(|(i, &v)| {
-                    let d = DualSVec64::<LANES>::from_re(v);
-                    match window.iter().position(|&f| f == i) {
-                        Some(l) => d.derivative(l),
-                        None => d,
-                    }
-                })
-                .collect();
+            let x = seeded(eta, window);
             let v = self.values(&x, terms, uniformity);
             for (l, _) in window.iter().enumerate() {
                 let col = pass * LANES + l;
@@ -518,6 +583,20 @@ impl<'a> Evaluator<'a> {
         let values = values.unwrap_or_else(|| self.values(eta, terms, uniformity));
         (values, grad, jac)
     }
+}
+
+/// η as dual numbers whose lane l is the direction of parameter `window[l]`.
+pub(crate) fn seeded(eta: &[f64], window: &[usize]) -> Vec<DualSVec64<LANES>> {
+    eta.iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let d = DualSVec64::<LANES>::from_re(v);
+            match window.iter().position(|&f| f == i) {
+                Some(l) => d.derivative(l),
+                None => d,
+            }
+        })
+        .collect()
 }
 
 /// s((x − lo)/(hi − lo)) in T.
@@ -537,7 +616,7 @@ pub(crate) fn scalar_re<T: Scalar>(x: T) -> f64 {
     x.to_subset().unwrap_or(f64::NAN)
 }
 
-fn eps(x: &DualSVec64<LANES>, l: usize) -> f64 {
+pub(crate) fn eps(x: &DualSVec64<LANES>, l: usize) -> f64 {
     x.eps.0.as_ref().map_or(0.0, |v| v[l])
 }
 

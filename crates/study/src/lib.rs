@@ -3,6 +3,7 @@
 //! η ↦ [`artisan_dynamics::Model<T>`] for any scalar, the workspace cost and the constraints
 //! with exact gradients ([`Evaluator`]), and the three-step SQP study ([`run_study`]).
 
+mod adjoint;
 mod deflection;
 mod design;
 mod error;

@@ -457,7 +457,8 @@ pub fn run_study(
             .collect();
         let before = eta.clone();
         // A constraint whose gradient with respect to every free parameter is exactly zero
-        // (forward mode: no dependence) is a constant of the step and left out of it.
+        // (no dependence: both gradient routes give exact zeros) is a constant of the step and
+        // left out of it.
         let (_, _, jac) = ev.values_and_gradients(&eta, &free, step.terms, step.uniformity);
         let depends = |i: usize| jac[i].iter().any(|&g| g != 0.0);
         let (eq_rows, ineq_rows): (Vec<usize>, Vec<usize>) = (0..design.constraints.len())

@@ -440,3 +440,66 @@ fn task_form_picks_the_best_configuration() {
     let (cold, warm) = (c(&cold), c(&warm));
     assert!(cold <= t && t < warm, "{cold} <= {t} < {warm}");
 }
+
+/// The adjoint gradient (`values_and_gradients` where it applies) equals forward mode to
+/// rounding for every parameter kind it covers: lengths, tube diameter and wall, a lumped mass
+/// and its position, peak torque, gear ratio, a URDF mass (planar, the full gravity bound, a
+/// minimum radius), and the shipped 4-joint study (the projected bound), for each step's terms,
+/// at the start and at a point away from it.
+#[test]
+fn adjoint_gradients_match_forward_mode() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/artisan4/design.toml");
+    let artisan4 = Design::from_file(&p).unwrap();
+    for d in [design("planar2r_adjoint.toml"), artisan4] {
+        // The calibration's weights, with the terms and κ halves it switched off switched on
+        // (every branch of the pass counts).
+        let mut weights = calibrate(&d).unwrap().cost_weights();
+        for t in 0..2 {
+            if weights.w[t] == 0.0 {
+                weights.w[t] = 1.0;
+            }
+            if weights.alpha[t] == 0.0 {
+                weights.alpha[t] = 0.5;
+            }
+        }
+        let ev = Evaluator::new(&d, None, weights).unwrap();
+        let free: Vec<usize> = (0..d.dim()).collect();
+        let start = d.start();
+        let moved: Vec<f64> = d
+            .parameters
+            .iter()
+            .zip(&start)
+            .map(|(p, &s)| s + 0.3 * (0.5 * (p.lower + p.upper) - s))
+            .collect();
+        for eta in [start, moved] {
+            for terms in [
+                [true, false, false],
+                [false, true, false],
+                [true, true, false],
+            ] {
+                assert!(ev.adjoint_applies(terms, false), "{}", d.file.name);
+                let (va, ga, ja) = ev
+                    .adjoint_values_and_gradients(&eta, &free, terms)
+                    .expect("the adjoint path applies");
+                let (vf, gf, jf) = ev.forward_values_and_gradients(&eta, &free, terms, false);
+                let close = |what: &str, a: &[f64], f: &[f64]| {
+                    let scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    for (k, (x, y)) in a.iter().zip(f).enumerate() {
+                        assert!(
+                            (x - y).abs() <= 1e-9 * scale + 1e-14,
+                            "{} {terms:?} {what} / {}: adjoint {x:e}, forward {y:e}",
+                            d.file.name,
+                            d.parameters[k].name
+                        );
+                    }
+                };
+                assert!((va.cost - vf.cost).abs() <= 1e-12 * vf.cost.abs());
+                assert!(gf.iter().any(|&x| x != 0.0));
+                close("cost", &ga, &gf);
+                for (r, c) in d.constraints.iter().enumerate() {
+                    close(&c.label, &ja[r], &jf[r]);
+                }
+            }
+        }
+    }
+}
