@@ -102,6 +102,14 @@ pub struct SqpSettings {
     pub reuse_qp_structure: bool,
     /// Keep the per-iteration history in the solution. Default `true`.
     pub record_history: bool,
+    /// The run ends as [`SqpStatus::Acceptable`](crate::SqpStatus::Acceptable) after this many
+    /// consecutive iterates that are feasible (`tol_feasibility`, not elastic) with
+    /// stationarity and complementarity within 100 × their tolerances (IPOPT's
+    /// `acceptable_iter`): where the objective has a kink at the solution (a largest
+    /// eigenvalue or singular value that two branches share), BFGS steps keep the residual at
+    /// that level without reaching the tolerance. `0` disables the test. Default `15`.
+    #[serde(default = "default_acceptable_iterations")]
+    pub acceptable_iterations: usize,
 }
 
 impl Default for SqpSettings {
@@ -130,6 +138,7 @@ impl Default for SqpSettings {
             qp_tolerance: 1e-10,
             reuse_qp_structure: true,
             record_history: true,
+            acceptable_iterations: default_acceptable_iterations(),
         }
     }
 }
@@ -281,6 +290,10 @@ macro_rules! setter {
     };
 }
 
+fn default_acceptable_iterations() -> usize {
+    15
+}
+
 impl SqpSettingsBuilder {
     setter!(
         max_iter: usize,
@@ -306,6 +319,7 @@ impl SqpSettingsBuilder {
         qp_tolerance: f64,
         reuse_qp_structure: bool,
         record_history: bool,
+        acceptable_iterations: usize,
     );
 
     /// Sets all three KKT tolerances (stationarity, feasibility, complementarity) to `tol`.

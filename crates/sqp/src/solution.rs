@@ -97,9 +97,11 @@ pub enum SqpStatus {
     /// feasible iterate passed the predicted-objective-change test of
     /// [`SqpSettings::tol_objective`](crate::SqpSettings::tol_objective).
     Converged,
-    /// No further progress is possible (the line search fails, typically at
-    /// round-off level) at a feasible point that passes the KKT test with
-    /// stationarity and complementarity tolerances ×100.
+    /// A feasible point that passes the KKT test with stationarity and
+    /// complementarity tolerances ×100 where no further progress is possible
+    /// (the line search fails, typically at round-off level), or after
+    /// [`SqpSettings::acceptable_iterations`](crate::SqpSettings::acceptable_iterations)
+    /// such iterates in a row.
     Acceptable,
     /// `max_iter` major iterations without convergence.
     MaxIterations,

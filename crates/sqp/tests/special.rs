@@ -637,3 +637,42 @@ fn unconstrained_and_fixed_variables() {
     assert_eq!(sol.x[0], 0.5);
     assert!(sol.lambda_upper[0] > 0.0);
 }
+
+/// min (x1 − 1)² + x2² + δ |x1 − 1| with δ = 2e-5: the minimum (1, 0) sits on a kink whose
+/// slopes differ by 2δ (as a largest singular value shared by two branches), so the KKT
+/// residual of the iterates around it stays near δ, between the tolerance 1e-6 and 100 × it.
+struct Kink;
+impl Problem for Kink {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn objective(&self, x: &[f64]) -> f64 {
+        let d = x[0] - 1.0;
+        d * d + x[1] * x[1] + 2e-5 * d.abs()
+    }
+    fn gradient(&self, x: &[f64], g: &mut [f64]) {
+        let d = x[0] - 1.0;
+        g[0] = 2.0 * d + 2e-5 * d.signum();
+        g[1] = 2.0 * x[1];
+    }
+}
+
+#[test]
+fn a_kink_at_the_minimum_ends_acceptable_after_the_streak() {
+    let sol = solve(&Kink, &[3.0, 1.0], &defaults()).unwrap();
+    assert_eq!(sol.status, SqpStatus::Acceptable, "{sol:?}");
+    assert!(sol.iterations < 60, "{} iterations", sol.iterations);
+    assert!(
+        (sol.x[0] - 1.0).abs() < 1e-4 && sol.x[1].abs() < 1e-4,
+        "{:?}",
+        sol.x
+    );
+    // Without the streak test the same run goes on to the iteration limit or ends on a
+    // failed line search, later.
+    let off = SqpSettings::builder()
+        .acceptable_iterations(0)
+        .build()
+        .unwrap();
+    let long = solve(&Kink, &[3.0, 1.0], &off).unwrap();
+    assert!(long.iterations > sol.iterations, "{long:?}");
+}

@@ -14,8 +14,9 @@ use crate::qp::{QpData, QpOutcome, QpStep};
 use crate::solution::{IterationRecord, SqpStatus};
 
 /// When the line search fails at a feasible point whose stationarity and
-/// complementarity are within this factor of the tolerances, the status is
-/// [`SqpStatus::Acceptable`].
+/// complementarity are within this factor of the tolerances, or
+/// [`SqpSettings::acceptable_iterations`](crate::SqpSettings::acceptable_iterations) iterates
+/// in a row are, the status is [`SqpStatus::Acceptable`].
 const ACCEPTABLE_FACTOR: f64 = 100.0;
 
 /// The predicted-objective-change test ([`SqpSettings::tol_objective`]) also
@@ -140,7 +141,12 @@ impl<P: FusedProblem + ?Sized> Solver<'_, P> {
             };
 
             let tests = self.convergence_tests(&st, elastic, pred_infeas, theta);
-            if let Some(status) = tests.end {
+            let streak_done = {
+                let n = self.ctx.settings.acceptable_iterations;
+                n > 0 && tests.acceptable && self.it.acceptable_streak + 1 >= n
+            };
+            let end = tests.end.or(streak_done.then_some(SqpStatus::Acceptable));
+            if let Some(status) = end {
                 self.finish(
                     status,
                     Some(st),
@@ -245,11 +251,14 @@ impl<P: FusedProblem + ?Sized> Solver<'_, P> {
         } else {
             None
         };
+        let acceptable = !elastic
+            && viol <= s.tol_feasibility
+            && stat <= ACCEPTABLE_FACTOR * s.tol_stationarity
+            && compl <= ACCEPTABLE_FACTOR * s.tol_complementarity;
         ConvergenceTests {
-            stat,
-            compl,
             kkt,
             viol,
+            acceptable,
             end,
         }
     }
@@ -324,10 +333,7 @@ impl<P: FusedProblem + ?Sized> Solver<'_, P> {
         observer: &mut dyn FnMut(&IterationRecord) -> ControlFlow<()>,
     ) -> bool {
         let s = &self.ctx.settings;
-        let acceptable = !elastic
-            && tests.viol <= s.tol_feasibility
-            && tests.stat <= ACCEPTABLE_FACTOR * s.tol_stationarity
-            && tests.compl <= ACCEPTABLE_FACTOR * s.tol_complementarity;
+        let acceptable = tests.acceptable;
         let infeasible = elastic && tests.viol > s.tol_feasibility;
         if acceptable {
             self.finish(
@@ -383,6 +389,11 @@ impl<P: FusedProblem + ?Sized> Solver<'_, P> {
         let n = self.ctx.n;
         let qp_failures = self.qp_failures_now();
         let it = &mut self.it;
+        it.acceptable_streak = if tests.acceptable {
+            it.acceptable_streak + 1
+        } else {
+            0
+        };
         let pt = &it.point;
         let dv = &it.derivs;
         let sv: Vec<f64> = (0..n).map(|j| new_pt.x[j] - pt.x[j]).collect();
@@ -439,13 +450,12 @@ impl<P: FusedProblem + ?Sized> Solver<'_, P> {
 /// The measures of [`Solver::convergence_tests`] at the current iterate, and the status the
 /// run ends with there, if any.
 struct ConvergenceTests {
-    /// Stationarity (relative).
-    stat: f64,
-    /// Complementarity.
-    compl: f64,
     /// max(stationarity, complementarity).
     kkt: f64,
     /// Unscaled infinity-norm violation.
     viol: f64,
+    /// Feasible (not elastic) with stationarity and complementarity within
+    /// [`ACCEPTABLE_FACTOR`] of their tolerances.
+    acceptable: bool,
     end: Option<SqpStatus>,
 }

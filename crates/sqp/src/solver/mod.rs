@@ -129,6 +129,7 @@ impl<'a, P: FusedProblem + ?Sized> Solver<'a, P> {
             mu_i: vec![0.0; mi],
             rho: ctx.settings.elastic_penalty,
             iteration: 0,
+            acceptable_streak: 0,
             last_step: None,
             last_penalty: 0.0,
             last_elastic: false,

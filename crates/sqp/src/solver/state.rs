@@ -54,6 +54,10 @@ pub(super) struct Iterate {
     pub(super) rho: f64,
     /// Major iterations taken.
     pub(super) iteration: usize,
+    /// Consecutive accepted iterations whose starting point passed the acceptable test
+    /// ([`SqpSettings::acceptable_iterations`](crate::SqpSettings::acceptable_iterations)).
+    #[serde(default)]
+    pub(super) acceptable_streak: usize,
     /// The last QP step (its multipliers are reported on interruption).
     pub(super) last_step: Option<QpStep>,
     #[serde(with = "any_f64")]
