@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Written by `artisan-design optimize` for study `artisan4`: the preliminary robot with the
      optimized parameters; every tube, lumped mass, actuator and the payload is merged into the
-     inertia of the link that carries it. Parameters: l2 = 0.3619269208781062 m, l3 = 0.27575081442349 m, l4 = 0.2272222646984038 m, d2 = 0.0708202719632629 m, d3 = 0.03646926950645589 m, d4 = 0.03000000000741233 m, tau1 = 91.63959649498027 N·m, tau2 = 167.88657120873114 N·m, tau3 = 74.61923149639571 N·m, tau4 = 39.254600798233106 N·m -->
+     inertia of the link that carries it. Parameters: l2 = 0.3619269208781071 m, l3 = 0.275750814423488 m, l4 = 0.2272222646984049 m, d2 = 0.07082027196326057 m, d3 = 0.03646926950645662 m, d4 = 0.03000000000741233 m, tau1 = 91.63959649497542 N·m, tau2 = 167.88657120873546 N·m, tau3 = 74.6192314963937 N·m, tau4 = 39.254600798235714 N·m -->
 <robot name="artisan4">
   <link name="base_link"/>
   <link name="link1">
@@ -13,23 +13,23 @@
   </link>
   <link name="link2">
     <inertial>
-      <origin xyz="0.32574884181291097 0.0 0.0" rpy="0 0 0"/>
-      <mass value="5.1251651505063185"/>
-      <inertia ixx="0.0007196533003596926" ixy="0.0" ixz="0.0" iyy="0.04712313909148813" iyz="0.0" izz="0.04712313909148813"/>
+      <origin xyz="0.32574884181291186 0.0 0.0" rpy="0 0 0"/>
+      <mass value="5.125165150506239"/>
+      <inertia ixx="0.0007196533003596212" ixy="0.0" ixz="0.0" iyy="0.047123139091487645" iyz="0.0" izz="0.047123139091487645"/>
     </inertial>
   </link>
   <link name="link3">
     <inertial>
-      <origin xyz="0.25252122411850986 0.0 0.0" rpy="0 0 0"/>
-      <mass value="3.1745377194918225"/>
-      <inertia ixx="6.629880961863008e-5" ixy="0.0" ixz="0.0" iyy="0.015678550676719475" iyz="0.0" izz="0.015678550676719475"/>
+      <origin xyz="0.2525212241185087 0.0 0.0" rpy="0 0 0"/>
+      <mass value="3.1745377194919224"/>
+      <inertia ixx="6.629880961863389e-5" ixy="0.0" ixz="0.0" iyy="0.01567855067671937" iyz="0.0" izz="0.01567855067671937"/>
     </inertial>
   </link>
   <link name="link4">
     <inertial>
-      <origin xyz="0.1136111323492019 0.0 0.0" rpy="0 0 0"/>
-      <mass value="0.35611676375797674"/>
-      <inertia ixx="2.8803542928968756e-5" ixy="0.0" ixz="0.0" iyy="0.003267591474324671" iyz="0.0" izz="0.003267591474324671"/>
+      <origin xyz="0.11361113234920246 0.0 0.0" rpy="0 0 0"/>
+      <mass value="0.3561167637579775"/>
+      <inertia ixx="2.8803542928968902e-5" ixy="0.0" ixz="0.0" iyy="0.003267591474324706" iyz="0.0" izz="0.003267591474324706"/>
     </inertial>
   </link>
   <link name="wrist">
@@ -44,32 +44,32 @@
     <child link="link1"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
-    <limit lower="-2.792526803190927" upper="2.792526803190927" effort="91.63959649498027" velocity="6.582120452081226"/>
+    <limit lower="-2.792526803190927" upper="2.792526803190927" effort="91.63959649497542" velocity="6.582120452081312"/>
   </joint>
   <joint name="joint2" type="revolute">
     <parent link="link1"/>
     <child link="link2"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-3.9269908169872414" upper="0.7853981633974483" effort="167.88657120873114" velocity="5.683569874265267"/>
+    <limit lower="-3.9269908169872414" upper="0.7853981633974483" effort="167.88657120873546" velocity="5.683569874265231"/>
   </joint>
   <joint name="joint3" type="revolute">
     <parent link="link2"/>
     <child link="link3"/>
-    <origin xyz="0.3619269208781062 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.3619269208781071 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="74.61923149639571" velocity="6.918294653709064"/>
+    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="74.6192314963937" velocity="6.9182946537091095"/>
   </joint>
   <joint name="joint4" type="revolute">
     <parent link="link3"/>
     <child link="link4"/>
-    <origin xyz="0.27575081442349 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.275750814423488 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="39.254600798233106" velocity="8.084056021750822"/>
+    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="39.254600798235714" velocity="8.08405602175069"/>
   </joint>
   <joint name="wrist_joint" type="fixed">
     <parent link="link4"/>
     <child link="wrist"/>
-    <origin xyz="0.2272222646984038 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.2272222646984049 0.0 0.0" rpy="0.0 0.0 0.0"/>
   </joint>
 </robot>
