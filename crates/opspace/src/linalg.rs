@@ -127,20 +127,32 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
     // is second order in that vector's (Rayleigh-Ritz).
     if r.abs() > lit(0.98) {
         let upper = r > T::zero(); // the largest eigenvalue is the separated one
-        let t = (if upper { l_max } else { l_min }) - q;
+                                   // The shift without its dual part (acos's derivative is unusable here, infinite at
+                                   // |r| = 1): the Ritz values and the Rayleigh quotient below are stationary in the
+                                   // basis, so their derivatives are right to first order whatever the basis's.
+        let real = |x: T| lit::<T>(x.to_subset().unwrap_or(f64::NAN));
+        let t = real((if upper { l_max } else { l_min }) - q);
         let rows = [
             [b00 - t, a10, a20],
             [a10, b11 - t, a21],
             [a20, a21, b22 - t],
         ];
-        if let Some((lo, hi)) =
+        if let Some((lo, hi, rayleigh)) =
             deflated_pair(&rows, [[b00, a10, a20], [a10, b11, a21], [a20, a21, b22]])
         {
             let (lo, hi) = (q + lo, q + hi);
+            // The separated eigenvalue keeps the value above, but for dual numbers takes the
+            // derivative of the Rayleigh quotient vᵀBv, vᵀ dB v (exact to first order), not
+            // acos's, which near |r| = 1 divides by a √(1 − r²) that rounding dominates
+            // (measured 5 % off on a 6e-10-relative double pair). For f64 this adds 0.
+            let separated = if upper { l_max } else { l_min };
+            let sep = real(separated) + (q + rayleigh - real(q + rayleigh));
             if upper {
                 w[0] = lo;
                 w[1] = hi;
+                w[2] = sep;
             } else {
+                w[0] = sep;
                 w[1] = lo;
                 w[2] = hi;
             }
@@ -162,9 +174,10 @@ pub fn symmetric_eigenvalues<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) ->
 /// vector of `rows` (the rows of b − λI for its separated eigenvalue λ): that vector is the
 /// longest cross product of two rows, the plane is spanned by u = v × e_k (k the axis least
 /// aligned with v) and w = v × u, and the 2×2 [uᵀbu, uᵀbw; wᵀbu, wᵀbw] is solved in closed
-/// form. `None` if `rows` has rank below 2 (no separated eigenvalue).
+/// form; also the Rayleigh quotient vᵀbv. `None` if `rows` has rank below 2 (no separated
+/// eigenvalue).
 #[inline]
-fn deflated_pair<T: Scalar>(rows: &[[T; 3]; 3], b: [[T; 3]; 3]) -> Option<(T, T)> {
+fn deflated_pair<T: Scalar>(rows: &[[T; 3]; 3], b: [[T; 3]; 3]) -> Option<(T, T, T)> {
     let cross = |x: &[T; 3], y: &[T; 3]| {
         [
             x[1] * y[2] - x[2] * y[1],
@@ -208,7 +221,8 @@ fn deflated_pair<T: Scalar>(rows: &[[T; 3]; 3], b: [[T; 3]; 3]) -> Option<(T, T)
     };
     let dot = |x: &[T; 3], y: &[T; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
     let (bu, bw) = (bx(&u), bx(&w));
-    Some(eigenvalues2(dot(&u, &bu), dot(&w, &bw), dot(&u, &bw)))
+    let (lo, hi) = eigenvalues2(dot(&u, &bu), dot(&w, &bw), dot(&u, &bw));
+    Some((lo, hi, dot(&v, &bx(&v))))
 }
 
 /// The eigenvalues (lo ≤ hi) of the symmetric 2×2 [p r; r q]: (p + q)/2 ∓ √(((p − q)/2)² + r²),

@@ -1235,3 +1235,35 @@ fn ellipsoid_projection_is_the_shadow_of_the_inertia_ellipsoid() {
         }
     }
 }
+
+/// At a near-double eigenvalue (pair 1e-9 apart relative) the dual part of every eigenvalue of
+/// the 3×3 closed form is vᵢᵀ D vᵢ (first-order perturbation, D the direction), the separated
+/// one included, which the trigonometric formula's acos cannot give there.
+#[test]
+fn eigenvalue_derivatives_at_a_near_double_pair_are_first_order_perturbation() {
+    use nalgebra::{Matrix3, Rotation3, Vector3};
+    use num_dual::Dual64;
+    let v = Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+    let d = Matrix3::new(0.4, -0.2, 0.7, -0.2, 1.3, 0.1, 0.7, 0.1, -0.5);
+    for (lam, sep) in [([2.0, 9.0, 9.0 + 9e-9], 0), ([2.0, 2.0 + 2e-9, 9.0], 2)] {
+        let a = v * Matrix3::from_diagonal(&Vector3::from(lam)) * v.transpose();
+        let at = SMatrix::<Dual64, 3, 3>::from_fn(|i, j| Dual64::new(a[(i, j)], d[(i, j)]));
+        let w = symmetric_eigenvalues(&at);
+        let exact = |k: usize| (v.column(k).transpose() * d * v.column(k))[0];
+        // The separated eigenvalue: first order exactly (to rounding).
+        assert!(
+            (w[sep].eps - exact(sep)).abs() < 1e-9,
+            "{lam:?}: {} vs {}",
+            w[sep].eps,
+            exact(sep)
+        );
+        // The pair: a basis of the pair's plane is only defined to ε/gap, so the split of
+        // the pair's derivatives is not tested; their sum is (the trace of D on the plane).
+        let pair: f64 = (0..3).filter(|&k| k != sep).map(|k| w[k].eps).sum();
+        let pair_exact: f64 = (0..3).filter(|&k| k != sep).map(exact).sum();
+        assert!((pair - pair_exact).abs() < 1e-7, "{pair} vs {pair_exact}");
+        for k in 0..3 {
+            assert!((w[k].re - lam[k]).abs() < 1e-13 * 9.0, "{:?}", w);
+        }
+    }
+}

@@ -471,7 +471,25 @@ fn adjoint_gradients_match_forward_mode() {
             .zip(&start)
             .map(|(p, &s)| s + 0.3 * (0.5 * (p.lower + p.upper) - s))
             .collect();
-        for eta in [start, moved] {
+        // For the shipped study also a point where one sample's two largest singular values
+        // of E0 agree to 6e-10 (forward mode needs the Rayleigh-quotient derivative of the
+        // separated eigenvalue in `symmetric_eigenvalues` there).
+        let mut points = vec![start, moved];
+        if d.file.name == "artisan4" {
+            points.push(vec![
+                0.5254393369544399,
+                0.17997595751645573,
+                0.15948470552910426,
+                0.057859613083246844,
+                0.03244508962114799,
+                0.11999999996819422,
+                85.32476652887453,
+                194.88513120016574,
+                62.305875077416545,
+                30.884227193172848,
+            ]);
+        }
+        for eta in points {
             for terms in [
                 [true, false, false],
                 [false, true, false],
