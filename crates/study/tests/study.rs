@@ -12,8 +12,31 @@ fn design(name: &str) -> Design {
     Design::from_file(&p).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The minimum of `f` on [lo, hi]: a scan of 121 points refined by golden section around the
+/// best of them.
+fn scan_minimum(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    let step = (hi - lo) / 120.0;
+    let scan: Vec<(f64, f64)> = (0..=120)
+        .map(|k| lo + step * k as f64)
+        .map(|x| (x, f(x)))
+        .collect();
+    let best = scan.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap().0;
+    let (mut a, mut b) = ((best - step).max(lo), (best + step).min(hi));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..60 {
+        let (c, e) = (b - g * (b - a), a + g * (b - a));
+        if f(c) < f(e) {
+            b = e
+        } else {
+            a = c
+        }
+    }
+    0.5 * (a + b)
+}
+
 /// The C1-optimal split of a fixed reach l1 + l2 = 1.8 m of a planar 2R arm, found by SQP,
-/// equals the minimum of a dense scan of the same cost refined by golden section.
+/// equals the minimum of a dense scan of the same cost refined by golden section (it sits on
+/// the bound l1 = 0.3 m: a short upper arm carries the elbow motor near the base).
 #[test]
 fn planar_split_matches_a_dense_scan() {
     let d = design("planar2r.toml");
@@ -31,22 +54,7 @@ fn planar_split_matches_a_dense_scan() {
     assert!(res.converged, "{:?}", res.steps[0].status);
     let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
     let f = |l1: f64| ev.values(&[l1, 1.8 - l1], [true, false, false], false).cost;
-    let scan: Vec<(f64, f64)> = (0..=120)
-        .map(|k| 0.3 + 1.2 * k as f64 / 120.0)
-        .map(|l| (l, f(l)))
-        .collect();
-    let best = scan.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap().0;
-    let (mut a, mut b) = ((best - 0.01).max(0.3), (best + 0.01).min(1.5));
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let (c, e) = (b - g * (b - a), a + g * (b - a));
-        if f(c) < f(e) {
-            b = e
-        } else {
-            a = c
-        }
-    }
-    let l1 = 0.5 * (a + b);
+    let l1 = scan_minimum(&f, 0.3, 1.5);
     println!(
         "scan optimum l1 = {l1}, SQP {:?}, cost {} vs {}",
         res.end,
@@ -59,6 +67,41 @@ fn planar_split_matches_a_dense_scan() {
         res.end[0]
     );
     assert!((res.end[0] + res.end[1] - 1.8).abs() < 1e-8);
+}
+
+/// An interior optimum: the gear ratio of joint 2 that minimizes C2 = 1/‖E0‖ + 0.5 κ(E0) of a
+/// planar 2R arm (more ratio, more torque and more reflected rotor inertia), found by SQP
+/// (gradient by adjoints), equals the minimum of a dense scan, away from both bounds.
+#[test]
+fn gear_ratio_interior_optimum_matches_a_dense_scan() {
+    let d = design("planar2r_gear.toml");
+    let cal = calibrate(&d).unwrap();
+    let stop = AtomicBool::new(false);
+    let res = run_study(
+        &d,
+        &cal,
+        &mut |_: usize, _: &str, _: &IterationRow| {},
+        &stop,
+        None,
+    )
+    .unwrap()
+    .0;
+    assert!(res.converged, "{:?}", res.steps[0].status);
+    let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
+    assert!(ev.adjoint_applies([false, true, false], false));
+    let f = |g: f64| ev.values(&[g], [false, true, false], false).cost;
+    let (lo, hi) = (d.parameters[0].lower, d.parameters[0].upper);
+    let g = scan_minimum(&f, lo, hi);
+    println!("scan optimum g2 = {g}, SQP {:?}", res.end);
+    assert!(
+        g > lo + 0.05 * (hi - lo) && g < hi - 0.05 * (hi - lo),
+        "{g}"
+    );
+    assert!(
+        (res.end[0] - g).abs() < 1e-3 * (hi - lo),
+        "SQP g2 = {} vs scan {g}",
+        res.end[0]
+    );
 }
 
 /// The forward-mode gradient of the cost and of every constraint equals central differences
