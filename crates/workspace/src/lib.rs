@@ -14,6 +14,9 @@
 //! * [`Weight`]: `w(q) = Π_i s(d_i/δ_i) · s((r − r_lo)/(r_hi − r_lo)) · task_factor`.
 //! * [`Sampler`]: Owen-scrambled Sobol (default), tensor Gauss-Legendre, Monte Carlo; the
 //!   points are a pure function of the sampler parameters (common random numbers).
+//! * [`integrate_gradient`]: the weighted means and std/mean over a fixed [`PointSet`] with
+//!   their gradients with respect to design parameters, from a [`DifferentiableIntegrand`]
+//!   (the weight's gradient by the chain rule, the means' by the quotient rule).
 //! * [`integrate`]: rayon-parallel, chunked, folded in chunk order, hence bit-for-bit the
 //!   same result for any thread count; constant memory in the number of samples;
 //!   cancellation and progress reporting through [`Options`].
@@ -42,6 +45,7 @@
 mod accum;
 mod domain;
 mod error;
+mod gradient;
 mod integrand;
 mod integrate;
 mod joe_kuo;
@@ -52,6 +56,7 @@ mod weight;
 
 pub use domain::{Domain, DroppedDim};
 pub use error::{Error, Result};
+pub use gradient::{integrate_gradient, DifferentiableIntegrand, MeanGradient, SampleGradients};
 pub use integrand::{FnIntegrand, Integrand, SampleInfo};
 pub use integrate::integrate;
 pub use options::{Options, ProgressFn, DEFAULT_CHUNK_SIZE};

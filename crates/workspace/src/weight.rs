@@ -271,6 +271,48 @@ impl PreparedWeight<'_> {
         }
         self.weight.finish(w, info)
     }
+
+    /// [`PreparedWeight::eval`] and, into `dw`, its gradient with respect to parameters on
+    /// which the conditioning and the task factor depend (gradients `dr`, `dt`): the
+    /// joint-limit factor L(q) does not depend on them, so
+    /// dw = L (s'(u) du · t + s(u) dt), u = (r − r_lo)/(r_hi − r_lo).
+    pub(crate) fn eval_gradient(
+        &self,
+        q: &[f64],
+        info: &SampleInfo,
+        dr: &[f64],
+        dt: &[f64],
+        dw: &mut [f64],
+    ) -> f64 {
+        dw.fill(0.0);
+        let w = self.eval(q, info);
+        if w == 0.0 || !w.is_finite() {
+            return w;
+        }
+        let limit = limit_product(self.dims.iter().copied(), q);
+        let (band, slope) = match self.weight.conditioning {
+            Some(b) => {
+                let width = b.r_hi - b.r_lo;
+                let u = (info.conditioning - b.r_lo) / width;
+                let slope = if u > 0.0 && u < 1.0 {
+                    6.0 * u * (1.0 - u) / width
+                } else {
+                    0.0
+                };
+                (smoothstep(u), slope)
+            }
+            None => (1.0, 0.0),
+        };
+        let (task, task_on) = if self.weight.task_space {
+            (info.task_factor, 1.0)
+        } else {
+            (1.0, 0.0)
+        };
+        for ((d, &r), &t) in dw.iter_mut().zip(dr).zip(dt) {
+            *d = limit * (slope * r * task + band * t * task_on);
+        }
+        w
+    }
 }
 
 #[cfg(test)]
