@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Written by `artisan-design optimize` for study `artisan4`: the preliminary robot with the
      optimized parameters; every tube, lumped mass, actuator and the payload is merged into the
-     inertia of the link that carries it. Parameters: l2 = 0.5081750755139597 m, l3 = 0.19648362020214385 m, l4 = 0.16024130428380906 m, d2 = 0.055433004291585895 m, d3 = 0.03000000002722288 m, d4 = 0.030000000002114533 m, tau1 = 66.23283699778264 N·m, tau2 = 214.82522964794106 N·m, tau3 = 64.3419333540296 N·m, tau4 = 28.000000000005322 N·m -->
+     inertia of the link that carries it. Parameters: l2 = 0.4683175408734632 m, l3 = 0.227740299954287 m, l4 = 0.16884215917224976 m, d2 = 0.05816713136442474 m, d3 = 0.030000000095693497 m, d4 = 0.030000000024434828 m, tau1 = 62.835735405383424 N·m, tau2 = 211.46309103763545 N·m, tau3 = 71.10117354400168 N·m, tau4 = 28.00000000122115 N·m -->
 <robot name="artisan4">
   <link name="base_link"/>
   <link name="link1">
@@ -13,23 +13,23 @@
   </link>
   <link name="link2">
     <inertial>
-      <origin xyz="0.45188628957861415 0.0 0.0" rpy="0 0 0"/>
-      <mass value="4.866255401159691"/>
-      <inertia ixx="0.0004675433634415236" ixy="0.0" ixz="0.0" iyy="0.09482957850138182" iyz="0.0" izz="0.09482957850138182"/>
+      <origin xyz="0.4193140027714677 0.0 0.0" rpy="0 0 0"/>
+      <mass value="5.052874054935027"/>
+      <inertia ixx="0.0005016940301947996" ixy="0.0" ixz="0.0" iyy="0.0800448992299504" iyz="0.0" izz="0.0800448992299504"/>
     </inertial>
   </link>
   <link name="link3">
     <inertial>
-      <origin xyz="0.18025312305539273 0.0 0.0" rpy="0 0 0"/>
-      <mass value="2.633001285521945"/>
-      <inertia ixx="2.4906997600783474e-5" ixy="0.0" ixz="0.0" iyy="0.006846942995515585" iyz="0.0" izz="0.006846942995515585"/>
+      <origin xyz="0.20815880821101165 0.0 0.0" rpy="0 0 0"/>
+      <mass value="2.65447669771572"/>
+      <inertia ixx="2.886921129369842e-5" ixy="0.0" ixz="0.0" iyy="0.009481648050694234" iyz="0.0" izz="0.009481648050694234"/>
     </inertial>
   </link>
   <link name="link4">
     <inertial>
-      <origin xyz="0.08012065214190453 0.0 0.0" rpy="0 0 0"/>
-      <mass value="0.3100964021877063"/>
-      <inertia ixx="2.0312786206774635e-5" ixy="0.0" ixz="0.0" iyy="0.001529601478147654" iyz="0.0" izz="0.001529601478147654"/>
+      <origin xyz="0.08442107958612488 0.0 0.0" rpy="0 0 0"/>
+      <mass value="0.3160057599438424"/>
+      <inertia ixx="2.1403062747905763e-5" ixy="0.0" ixz="0.0" iyy="0.0017116731395232627" iyz="0.0" izz="0.0017116731395232627"/>
     </inertial>
   </link>
   <link name="wrist">
@@ -44,32 +44,32 @@
     <child link="link1"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 0.0 1.0"/>
-    <limit lower="-2.792526803190927" upper="2.792526803190927" effort="66.23283699778264" velocity="7.121177530533311"/>
+    <limit lower="-2.792526803190927" upper="2.792526803190927" effort="62.835735405383424" velocity="7.212661238820653"/>
   </joint>
   <joint name="joint2" type="revolute">
     <parent link="link1"/>
     <child link="link2"/>
     <origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-3.9269908169872414" upper="0.7853981633974483" effort="214.82522964794106" velocity="5.353818496500487"/>
+    <limit lower="-3.9269908169872414" upper="0.7853981633974483" effort="211.46309103763545" velocity="5.3743322116073475"/>
   </joint>
   <joint name="joint3" type="revolute">
     <parent link="link2"/>
     <child link="link3"/>
-    <origin xyz="0.5081750755139597 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.4683175408734632 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="64.3419333540296" velocity="7.171359398791491"/>
+    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="71.10117354400168" velocity="6.999772545722956"/>
   </joint>
   <joint name="joint4" type="revolute">
     <parent link="link3"/>
     <child link="link4"/>
-    <origin xyz="0.19648362020214385 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.227740299954287 0.0 0.0" rpy="0.0 0.0 0.0"/>
     <axis xyz="0.0 1.0 0.0"/>
-    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="28.000000000005322" velocity="8.774102454344645"/>
+    <limit lower="-2.356194490192345" upper="2.356194490192345" effort="28.00000000122115" velocity="8.774102454252278"/>
   </joint>
   <joint name="wrist_joint" type="fixed">
     <parent link="link4"/>
     <child link="wrist"/>
-    <origin xyz="0.16024130428380906 0.0 0.0" rpy="0.0 0.0 0.0"/>
+    <origin xyz="0.16884215917224976 0.0 0.0" rpy="0.0 0.0 0.0"/>
   </joint>
 </robot>

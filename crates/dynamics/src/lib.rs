@@ -47,7 +47,7 @@ pub use input::{read_input_file, MAX_INPUT_BYTES, MAX_XML_DEPTH};
 pub use kinematics::{
     forward_kinematics, jacobian, jdot_qd, operational_frame, point_acceleration_from_rnea,
 };
-pub use linalg::cholesky_factor;
+pub use linalg::{cholesky_factor, cholesky_solve};
 pub use model::{lit, Actuator, Body, Inertia, Joint, JointKind, Model, Scalar};
 pub use template::{ChainLayout, ChainParts};
 pub use urdf::{

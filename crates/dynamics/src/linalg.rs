@@ -1,4 +1,4 @@
-//! Dense linear algebra of the workspace's kernels: the Cholesky factorization.
+//! Dense linear algebra of the workspace's kernels: the Cholesky factorization and its solve.
 
 use crate::model::Scalar;
 
@@ -43,4 +43,29 @@ pub fn cholesky_factor<T: Scalar>(
         }
     }
     Ok(())
+}
+
+/// Solves A x = b in place with the factor of [`cholesky_factor`] (`l` column-major n×n,
+/// `inv_diag` = 1/L_ii, n = `b.len()`): L y = b forward, then Lᵀ x = y backward. `V` is a
+/// scalar, or a vector for several right-hand sides at once (one per entry's component).
+pub fn cholesky_solve<T, V>(l: &[T], inv_diag: &[T], b: &mut [V])
+where
+    T: Scalar,
+    V: Copy + core::ops::Sub<Output = V> + core::ops::Mul<T, Output = V>,
+{
+    let n = b.len();
+    for i in 0..n {
+        let mut row = b[i];
+        for k in 0..i {
+            row = row - b[k] * l[k * n + i];
+        }
+        b[i] = row * inv_diag[i];
+    }
+    for i in (0..n).rev() {
+        let mut row = b[i];
+        for k in i + 1..n {
+            row = row - b[k] * l[i * n + k];
+        }
+        b[i] = row * inv_diag[i];
+    }
 }

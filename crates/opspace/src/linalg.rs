@@ -59,19 +59,31 @@ pub fn symmetric_eigen<T: Scalar, const M: usize>(
             }
         }
     }
-    // Sort ascending (insertion sort; m ≤ 6), permuting the eigenvectors alike.
+    // Ascending, the eigenvectors permuted alike.
     let mut w = SVector::<T, M>::from_fn(|i, _| a[(i, i)]);
+    sort_ascending(&mut w, |i, j| {
+        if let Some(v) = vectors.as_deref_mut() {
+            v.swap_columns(i, j);
+        }
+    });
+    w
+}
+
+/// Sorts `w` ascending in place by insertion (m ≤ 6: fewer comparisons than a general sort,
+/// and `T` is only partially ordered), calling `swapped(i, i + 1)` after each exchange of
+/// neighbours so that companion data (eigenvectors) can follow.
+pub(crate) fn sort_ascending<T: Scalar, const M: usize>(
+    w: &mut SVector<T, M>,
+    mut swapped: impl FnMut(usize, usize),
+) {
     for i in 1..M {
         let mut j = i;
         while j > 0 && w[j - 1] > w[j] {
             w.swap_rows(j - 1, j);
-            if let Some(v) = vectors.as_deref_mut() {
-                v.swap_columns(j - 1, j);
-            }
+            swapped(j - 1, j);
             j -= 1;
         }
     }
-    w
 }
 
 /// Eigenvalues (ascending) of a symmetric m×m matrix: closed forms for m = 2 and m = 3
@@ -347,14 +359,7 @@ fn tridiagonal_ql_eigenvalues<T: Scalar, const M: usize>(m: &SMatrix<T, M, M>) -
             e[mm] = T::zero();
         }
     }
-    // Ascending order.
-    for i in 1..M {
-        let mut j = i;
-        while j > 0 && d[j - 1] > d[j] {
-            d.swap_rows(j - 1, j);
-            j -= 1;
-        }
-    }
+    sort_ascending(&mut d, |_, _| {});
     d
 }
 
@@ -486,7 +491,7 @@ pub fn certainly_well_conditioned<T: Scalar, const M: usize>(
 
 /// The inverse of a symmetric positive-definite m×m matrix, `None` when it is not positive
 /// definite (a pivot ≤ 0) or not finite: m = 3 by its adjugate over the determinant (one
-/// division; Sylvester's leading minors as the test; the determinant as in [`adjugate3`]),
+/// division; Sylvester's leading minors as the test; the determinant as in `adjugate3`),
 /// other m by LDLᵀ (no square roots). The error is O(ε κ) in both, like a Cholesky inverse's.
 pub fn spd_inverse<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> Option<SMatrix<T, M, M>> {
     let mut inv = SMatrix::<T, M, M>::zeros();

@@ -37,7 +37,7 @@
 use crate::design::ConstrainedQuantity;
 use crate::eval::{eps, seeded, Evaluator, Sample, Values, WorkspaceValues, LANES};
 use crate::file::TaskKind;
-use artisan_dynamics::{lit, Data, JointKind, Model};
+use artisan_dynamics::{cholesky_solve, lit, Data, JointKind, Model};
 use artisan_opspace::{GravityBound, Norm, METRICS};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
@@ -255,24 +255,12 @@ fn projector<const M: usize>(s: &SMatrix<f64, M, M>, lambda: f64) -> SMatrix<f64
 
 /// Solves A Z = B in place (rows of B and Z as m-vectors) by the Cholesky factor of A that
 /// `evaluate` left in `data`.
-fn cholesky_solve<const M: usize>(data: &Data<f64>, rows: &mut [SVector<f64, M>]) {
-    let n = rows.len();
-    let l = data.mass_cholesky.as_slice(); // column-major: (i, k) at k * n + i
-    let rd = data.mass_cholesky_inv_diag.as_slice();
-    for i in 0..n {
-        let mut row = rows[i];
-        for k in 0..i {
-            row -= rows[k] * l[k * n + i];
-        }
-        rows[i] = row * rd[i];
-    }
-    for i in (0..n).rev() {
-        let mut row = rows[i];
-        for k in i + 1..n {
-            row -= rows[k] * l[i * n + k];
-        }
-        rows[i] = row * rd[i];
-    }
+fn solve_mass<const M: usize>(data: &Data<f64>, rows: &mut [SVector<f64, M>]) {
+    cholesky_solve(
+        data.mass_cholesky.as_slice(),
+        data.mass_cholesky_inv_diag.as_slice(),
+        rows,
+    );
 }
 
 /// d s(t)/dx of the smoothstep s((x − lo)/(hi − lo)).
@@ -472,7 +460,7 @@ impl Evaluator<'_> {
         for i in 0..n {
             w.et[i] = jcol(i);
         }
-        cholesky_solve(data, &mut w.et);
+        solve_mass(data, &mut w.et);
         let et = &w.et;
         let e = |i: usize| et[i];
         for i in 0..n {
@@ -541,7 +529,7 @@ impl Evaluator<'_> {
         let lib = -(lambda * lbar * lambda);
         let lsym = lib + lib.transpose();
         // Z = A⁻¹ Ēᵀ (rows z_i).
-        cholesky_solve(data, &mut w.ebar);
+        solve_mass(data, &mut w.ebar);
         for i in 0..n {
             w.jbar[i] += w.ebar[i] + lsym * e(i);
         }

@@ -42,7 +42,9 @@
 #![allow(clippy::needless_range_loop)] // dense linear algebra reads clearer with indices
 
 use crate::robot::{is_continuous, joint_ranges, robot_request, write_metrics};
-use artisan_dynamics::{forward_kinematics, jacobian, Data, JointKind, Model};
+use artisan_dynamics::{
+    cholesky_factor, cholesky_solve, forward_kinematics, jacobian, Data, JointKind, Model,
+};
 use artisan_opspace::METRICS;
 use artisan_opspace::{evaluate, CostWeights, Metrics, Settings};
 use artisan_workspace::{Error, Result, Sobol};
@@ -66,45 +68,22 @@ pub use output::{
 
 // ------------------------------------------------------------------------------- solver
 
-/// Cholesky solve of the symmetric positive definite M×M system `g y = b` in place (`b`
-/// becomes `y`). False when a pivot is not positive relative to the diagonal's scale.
-fn chol_solve<const M: usize>(g: &mut [[f64; M]; M], b: &mut [f64; M]) -> bool {
+/// Solves the symmetric positive definite M×M system `g y = b` in place (`b` becomes `y`) by
+/// the Cholesky factorization of the dynamics crate. False when a pivot is not above 1e-14 of
+/// the diagonal's scale (a singular configuration).
+fn chol_solve<const M: usize>(g: &[[f64; M]; M], b: &mut [f64; M]) -> bool {
     let scale = (0..M).fold(0.0f64, |s, a| s.max(g[a][a].abs()));
     if !(scale > 0.0 && scale.is_finite()) {
         return false;
     }
-    for c in 0..M {
-        let mut d = g[c][c];
-        for k in 0..c {
-            d -= g[c][k] * g[c][k];
-        }
-        if d.is_nan() || d <= 1e-14 * scale {
-            return false;
-        }
-        let d = d.sqrt();
-        g[c][c] = d;
-        for a in c + 1..M {
-            let mut s = g[a][c];
-            for k in 0..c {
-                s -= g[a][k] * g[c][k];
-            }
-            g[a][c] = s / d;
-        }
+    let (mut l, mut inv_diag) = ([[0.0; M]; M], [0.0; M]);
+    let l = l.as_flattened_mut();
+    if cholesky_factor(g.as_flattened(), M, l, &mut inv_diag).is_err()
+        || (0..M).any(|j| l[j * M + j] * l[j * M + j] <= 1e-14 * scale)
+    {
+        return false;
     }
-    for a in 0..M {
-        let mut s = b[a];
-        for k in 0..a {
-            s -= g[a][k] * b[k];
-        }
-        b[a] = s / g[a][a];
-    }
-    for a in (0..M).rev() {
-        let mut s = b[a];
-        for k in a + 1..M {
-            s -= g[k][a] * b[k];
-        }
-        b[a] = s / g[a][a];
-    }
+    cholesky_solve(l, &inv_diag, b);
     true
 }
 
@@ -213,7 +192,7 @@ impl<'a, const M: usize> Solver<'a, M> {
                 }
             }
             let mut y = *e;
-            if !chol_solve(&mut g, &mut y) {
+            if !chol_solve(&g, &mut y) {
                 return false;
             }
             let mut blocked = false;
@@ -317,7 +296,7 @@ impl<'a, const M: usize> Solver<'a, M> {
                 }
             }
         }
-        if !chol_solve(&mut g, &mut jt) {
+        if !chol_solve(&g, &mut jt) {
             return false;
         }
         for (col, ti) in self.jac.iter().zip(t.iter_mut()) {

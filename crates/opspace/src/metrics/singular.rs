@@ -1,7 +1,7 @@
 //! Singular values, norms and condition numbers of the metrics' small matrices (m ≤ 6 columns),
 //! and the Gram products they start from.
 
-use crate::linalg::{eigenvalues2, jacobi_rotation, symmetric_eigenvalues};
+use crate::linalg::{eigenvalues2, jacobi_rotation, sort_ascending, symmetric_eigenvalues};
 use crate::settings::Norm;
 use artisan_dynamics::{lit, Scalar};
 use nalgebra::{Const, DVector, Dyn, OMatrix, SMatrix, SVector};
@@ -185,14 +185,7 @@ fn jacobi_on_columns<T: Scalar, const M: usize>(
         }
     }
     let mut sigma = SVector::<T, M>::from_fn(|c, _| dot(&b[c], &b[c]).sqrt());
-    // Ascending (insertion sort; m ≤ 6).
-    for i in 1..M {
-        let mut j = i;
-        while j > 0 && sigma[j - 1] > sigma[j] {
-            sigma.swap_rows(j - 1, j);
-            j -= 1;
-        }
-    }
+    sort_ascending(&mut sigma, |_, _| {});
     sigma
 }
 

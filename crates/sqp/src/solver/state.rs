@@ -69,7 +69,7 @@ pub(super) struct Iterate {
 /// Everything an SQP run needs to continue: iterate, last accepted
 /// evaluation, multipliers, BFGS matrix, penalties, scaling, counters,
 /// history and the data of the reused QP solvers. Serializable; resume with
-/// [`Solver::resume`] (same problem and settings) to continue bit for bit.
+/// [`Solver::resume`](crate::Solver::resume) (same problem and settings) to continue bit for bit.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct SolverState {
     pub(super) n: usize,

@@ -5,7 +5,7 @@ use artisan_dynamics::*;
 use nalgebra::{DMatrix, Vector3};
 use num_dual::Dual64;
 
-const URDF: &str = include_str!("../../../robots/artisan4/artisan4.urdf");
+const URDF: &str = include_str!("../../../../robots/artisan4/artisan4.urdf");
 
 fn opts() -> ChainOptions {
     ChainOptions {

@@ -1,8 +1,7 @@
 //! Exact design derivatives by forward-mode dual numbers through the generic kernels.
 
-mod common;
+use crate::util::*;
 use artisan_dynamics::*;
-use common::*;
 use num_dual::Dual64;
 
 fn mass_matrix_f64(model: &Model, q: &[f64]) -> nalgebra::DMatrix<f64> {

@@ -2,22 +2,35 @@
 #![allow(dead_code)]
 
 use artisan_dynamics::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub fn robots() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots")
 }
 
-pub fn load(urdf: &str, actuators: Option<&str>, tip: &str, locks: &[(&str, f64)]) -> Model {
-    let desc = RobotDescription::from_file(robots().join(urdf)).expect("urdf loads");
-    let actuators =
-        actuators.map(|a| ActuatorTable::from_file(robots().join(a)).expect("actuators"));
+/// The model of `urdf` (with the actuator file `actuators`) up to `tip`, `locks` locked.
+pub fn try_load(
+    urdf: &Path,
+    actuators: Option<&Path>,
+    tip: &str,
+    locks: &[(&str, f64)],
+) -> Result<Model, ModelError> {
+    let desc = RobotDescription::from_file(urdf)?;
+    let actuators = match actuators {
+        Some(a) => Some(ActuatorTable::from_file(a)?),
+        None => None,
+    };
     desc.build_model(&ChainOptions {
         tip: Some(tip.to_string()),
         locks: locks.iter().map(|(n, v)| (n.to_string(), *v)).collect(),
         actuators,
     })
-    .expect("model builds")
+}
+
+/// [`try_load`] of files under `robots/`, which must load.
+pub fn load(urdf: &str, actuators: Option<&str>, tip: &str, locks: &[(&str, f64)]) -> Model {
+    let a = actuators.map(|a| robots().join(a));
+    try_load(&robots().join(urdf), a.as_deref(), tip, locks).expect("model loads")
 }
 
 pub fn puma() -> Model {

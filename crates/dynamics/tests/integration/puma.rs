@@ -1,8 +1,7 @@
 //! PUMA 560 against published values (shared/reference/puma560-values.md) and a hand computation.
 
-mod common;
+use crate::util::*;
 use artisan_dynamics::*;
-use common::*;
 
 /// Reference A(q), g(q) and wrist point (tests/fixtures/puma560-reference.toml).
 #[derive(serde::Deserialize)]

@@ -1,8 +1,7 @@
 //! Kernels against closed forms and against each other (SPEC §1-§2).
 
-mod common;
+use crate::util::*;
 use artisan_dynamics::*;
-use common::*;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use proptest::prelude::*;
 

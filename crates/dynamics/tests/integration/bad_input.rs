@@ -1,5 +1,6 @@
 //! Every malformed file under tests/fixtures/bad gives a typed error naming the element.
 
+use crate::util::try_load;
 use artisan_dynamics::*;
 use std::path::PathBuf;
 
@@ -17,16 +18,8 @@ struct Case {
 }
 
 fn load(dir: &std::path::Path, c: &Case) -> Result<Model, ModelError> {
-    let desc = RobotDescription::from_file(dir.join(&c.urdf))?;
-    let actuators = match &c.actuators {
-        Some(a) => Some(ActuatorTable::from_file(dir.join(a))?),
-        None => None,
-    };
-    desc.build_model(&ChainOptions {
-        tip: Some(c.tip.clone()),
-        locks: vec![],
-        actuators,
-    })
+    let a = c.actuators.as_ref().map(|a| dir.join(a));
+    try_load(&dir.join(&c.urdf), a.as_deref(), &c.tip, &[])
 }
 
 #[test]
