@@ -12,6 +12,21 @@ fn design(name: &str) -> Design {
     Design::from_file(&p).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The calibration of `d` and its study run to the end, uninterrupted.
+fn calibrated_study(d: &Design) -> (Calibration, StudyResult) {
+    let cal = calibrate(d).unwrap();
+    let never = AtomicBool::new(false);
+    let (res, _) = run_study(
+        d,
+        &cal,
+        &mut |_: usize, _: &str, _: &IterationRow| {},
+        &never,
+        None,
+    )
+    .unwrap();
+    (cal, res)
+}
+
 /// The minimum of `f` on [lo, hi]: a scan of 121 points refined by golden section around the
 /// best of them.
 fn scan_minimum(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
@@ -40,17 +55,7 @@ fn scan_minimum(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
 #[test]
 fn planar_split_matches_a_dense_scan() {
     let d = design("planar2r.toml");
-    let cal = calibrate(&d).unwrap();
-    let stop = AtomicBool::new(false);
-    let res = run_study(
-        &d,
-        &cal,
-        &mut |_: usize, _: &str, _: &IterationRow| {},
-        &stop,
-        None,
-    )
-    .unwrap()
-    .0;
+    let (cal, res) = calibrated_study(&d);
     assert!(res.converged, "{:?}", res.steps[0].status);
     let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
     let f = |l1: f64| ev.values(&[l1, 1.8 - l1], [true, false, false], false).cost;
@@ -75,17 +80,7 @@ fn planar_split_matches_a_dense_scan() {
 #[test]
 fn gear_ratio_interior_optimum_matches_a_dense_scan() {
     let d = design("planar2r_gear.toml");
-    let cal = calibrate(&d).unwrap();
-    let stop = AtomicBool::new(false);
-    let res = run_study(
-        &d,
-        &cal,
-        &mut |_: usize, _: &str, _: &IterationRow| {},
-        &stop,
-        None,
-    )
-    .unwrap()
-    .0;
+    let (cal, res) = calibrated_study(&d);
     assert!(res.converged, "{:?}", res.steps[0].status);
     let ev = Evaluator::new(&d, None, cal.cost_weights()).unwrap();
     assert!(ev.adjoint_applies([false, true, false], false));
@@ -214,16 +209,7 @@ fn interrupted_and_resumed_study_ends_where_an_uninterrupted_one_does() {
 #[test]
 fn written_robot_reloads_with_the_reported_cost() {
     let d = design("planar2r_all.toml");
-    let cal = calibrate(&d).unwrap();
-    let never = AtomicBool::new(false);
-    let (res, _) = run_study(
-        &d,
-        &cal,
-        &mut |_: usize, _: &str, _: &IterationRow| {},
-        &never,
-        None,
-    )
-    .unwrap();
+    let (cal, res) = calibrated_study(&d);
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("robot.urdf"), d.urdf(&res.end)).unwrap();
     std::fs::write(dir.path().join("actuators.toml"), d.actuator_toml(&res.end)).unwrap();
