@@ -954,12 +954,36 @@ pub fn optimization_figure(history: &OptimizationHistory) -> Result<Figure> {
         ("constraint violation (log)", |r, _| r.violation, true),
         ("KKT residual (log)", |r, _| r.kkt, true),
     ];
-    let (w, h) = (FIG_WIDTH, 400u32);
+    // One legend for the three panels, above them (a legend inside a panel hides its
+    // curves), in rows of what fits the width.
+    let entry_width = |name: &str| 40 + name.chars().count() as i32 * 7;
+    let mut rows = vec![Vec::new()];
+    let mut used = MARGIN as i32;
+    for (k, s) in steps.iter().enumerate() {
+        let wk = entry_width(&s.name) + 16;
+        if used + wk > FIG_WIDTH as i32 - MARGIN as i32 && !rows[rows.len() - 1].is_empty() {
+            rows.push(Vec::new());
+            used = MARGIN as i32;
+        }
+        used += wk;
+        let last = rows.len() - 1;
+        rows[last].push(k);
+    }
+    let legend_h = 26 * rows.len() as u32 + 8;
+    let (w, h) = (FIG_WIDTH, 400u32 + legend_h);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
-        let areas = root.split_evenly((1, 3));
+        let (strip, body) = root.split_vertically(legend_h);
+        for (r, row) in rows.iter().enumerate() {
+            let mut x = MARGIN as i32 + 8;
+            for &k in row {
+                let c = style::SERIES[k % style::SERIES.len()];
+                x = legend_line(&strip, x, 18 + 26 * r as i32, &steps[k].name, c)? + 16;
+            }
+        }
+        let areas = body.split_evenly((1, 3));
         for (area, (label, get, log)) in areas.iter().zip(panels) {
             let series: Vec<(String, Vec<(f64, f64)>)> = steps
                 .iter()
@@ -1030,30 +1054,18 @@ pub fn optimization_figure(history: &OptimizationHistory) -> Result<Figure> {
                 .x_label_formatter(&|v| format!("{}", v.round() as i64))
                 .draw()
                 .map_err(err)?;
-            for (k, (name, pts)) in series.into_iter().enumerate() {
+            for (k, (_, pts)) in series.into_iter().enumerate() {
                 let c = style::SERIES[k % style::SERIES.len()];
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         pts.clone(),
                         c.stroke_width(2),
                     )))
-                    .map_err(err)?
-                    .label(name)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                    });
+                    .map_err(err)?;
                 chart
                     .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
                     .map_err(err)?;
             }
-            chart
-                .configure_series_labels()
-                .label_font((FONT, 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(0xA0, 0xA0, 0xA0))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(err)?;
         }
         root.present().map_err(err)?;
     }

@@ -201,9 +201,9 @@ fn optimization_and_distribution_figures_have_a_line_per_series() {
     let fig = optimization_figure(&history()).unwrap();
     let (lines, _) = shapes(&fig.svg);
     for (k, c) in style::SERIES[..2].iter().enumerate() {
-        // One line per panel and one legend line per panel.
+        // One line per panel and one line in the legend the panels share.
         let n = lines.iter().filter(|l| l.stroke == hex(*c)).count();
-        assert_eq!(n, 3 + 3, "series {k}");
+        assert_eq!(n, 3 + 1, "series {k}");
     }
     let fig = distribution_figure(&distributions()).unwrap();
     let (lines, _) = shapes(&fig.svg);
