@@ -35,7 +35,9 @@
 //! [`Evaluator::values_and_gradients`] uses forward mode.
 
 use crate::design::ConstrainedQuantity;
-use crate::eval::{eps, seeded, Evaluator, Sample, Values, WorkspaceValues, LANES};
+use crate::eval::{
+    eps, seeded, Evaluator, Sample, Values, ValuesAndGradients, WorkspaceValues, LANES,
+};
 use crate::file::TaskKind;
 use artisan_dynamics::{cholesky_solve, lit, Data, JointKind, Model};
 use artisan_opspace::{GravityBound, Norm, METRICS};
@@ -294,13 +296,12 @@ impl Evaluator<'_> {
 
     /// [`Evaluator::values_and_gradients`] by adjoints; `None` where the model's tangent is not a pure
     /// translation of joint origins or a cost term that counts is infinite (forward mode then).
-    #[allow(clippy::type_complexity)]
     pub fn adjoint_values_and_gradients(
         &self,
         eta: &[f64],
         free: &[usize],
         terms: [bool; 3],
-    ) -> Option<(Values<f64>, Vec<f64>, Vec<Vec<f64>>)> {
+    ) -> Option<ValuesAndGradients> {
         let passes: Vec<(Vec<Dual>, Model<Dual>)> = free
             .chunks(LANES)
             .map(|w| {

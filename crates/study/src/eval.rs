@@ -62,6 +62,10 @@ pub struct WorkspaceValues<T> {
     pub infinite_share: [f64; 3],
 }
 
+/// Values, the objective's gradient and the constraints' Jacobian (a row per constraint) with
+/// respect to the free parameters, in their order.
+pub type ValuesAndGradients = (Values<f64>, Vec<f64>, Vec<Vec<f64>>);
+
 /// Values of the objective and every constraint of a step at one η.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values<T> {
@@ -545,7 +549,7 @@ impl<'a> Evaluator<'a> {
         free: &[usize],
         terms: [bool; 3],
         uniformity: bool,
-    ) -> (Values<f64>, Vec<f64>, Vec<Vec<f64>>) {
+    ) -> ValuesAndGradients {
         if self.adjoint_applies(terms, uniformity) {
             if let Some(r) = self.adjoint_values_and_gradients(eta, free, terms) {
                 return r;
@@ -562,7 +566,7 @@ impl<'a> Evaluator<'a> {
         free: &[usize],
         terms: [bool; 3],
         uniformity: bool,
-    ) -> (Values<f64>, Vec<f64>, Vec<Vec<f64>>) {
+    ) -> ValuesAndGradients {
         let mut grad = vec![0.0; free.len()];
         let mut jac = vec![vec![0.0; free.len()]; self.design.constraints.len()];
         let mut values = None;

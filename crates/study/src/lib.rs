@@ -20,7 +20,9 @@ pub use design::{
     Parameter, Sense, Slot, Step, Tube,
 };
 pub use error::StudyError;
-pub use eval::{violation, Evaluator, Lane, Values, WorkspaceValues, LANES, METRICS};
+pub use eval::{
+    violation, Evaluator, Lane, Values, ValuesAndGradients, WorkspaceValues, LANES, METRICS,
+};
 pub use family::{CatalogueFile, CataloguePoint, Family, PowerLaw, SizedActuator};
 pub use file::*;
 pub use study::{
