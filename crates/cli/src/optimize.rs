@@ -374,6 +374,19 @@ pub fn run(args: &OptimizeArgs) -> Result<Option<bool>> {
             out.display(),
             started.elapsed().as_secs_f64()
         );
+        if !result.interrupted && !result.converged {
+            for (i, st) in result.steps.iter().enumerate().filter(|(_, s)| !s.converged) {
+                let kkt = st.history.last().map_or(f64::NAN, |h| h.kkt);
+                eprintln!(
+                    "note: step {} `{}` ended with status {} (KKT residual {kkt:.1e}); its end point is \
+                     written and used, and the exit code is 1. More iterations: \
+                     `[solver] max_iterations` in the design file.",
+                    i + 1,
+                    st.name,
+                    st.status
+                );
+            }
+        }
         Ok(if result.interrupted {
             None
         } else {
