@@ -120,6 +120,30 @@ fn optimize_writes_its_files_and_they_reload() {
     assert_eq!(code, 0, "{err}");
 }
 
+/// A step stopped by the iteration limit: exit code 1, the files written, and a note on stderr
+/// naming the step, its status and what to change.
+#[test]
+fn an_iteration_limit_exits_1_and_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = base_design() + "\n[solver]\nmax_iterations = 1\n";
+    let design = write(dir.path(), "d.toml", &text);
+    let out = dir.path().join("out");
+    let (code, _, err) = run(&[
+        "optimize",
+        design.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.join("result.json").is_file());
+    assert!(
+        err.contains("note: step 1 `all` ended with status MaxIterations")
+            && err.contains("max_iterations"),
+        "{err}"
+    );
+}
+
 /// Malformed design files: each exits with 2 and names the key and its line.
 #[test]
 fn malformed_design_files_name_key_and_line() {
@@ -350,7 +374,8 @@ fn shipped_study_is_fair_to_the_puma_by_its_written_files() {
         "--out",
         dir.path().to_str().unwrap(),
     ]);
-    assert!(code == 0 || code == 1, "{err}");
+    // The README's first command: every step converges (or stops acceptable).
+    assert_eq!(code, 0, "{err}");
     let d = RobotDescription::from_file(dir.path().join("robot.urdf")).unwrap();
     let table = ActuatorTable::from_file(dir.path().join("actuators.toml")).unwrap();
     let table_entries = table.entries.clone();
