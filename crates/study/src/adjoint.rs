@@ -28,8 +28,11 @@
 //!   (j < i) by Δ·(u_k × z_j) (k ≥ i, u_k = z_k × (h_{≥k} − m_{≥k} p_k)) or
 //!   Δ·(w_ik × z_j) + Δ·(w_ij × z_k) (k < i, w_ik = z_k × (h_{≥i} − m_{≥i} p_k)).
 //!
-//! Where it applies ([`Evaluator::adjoint_applies`]: the joint form, a position task, the
-//! spectral norm, C3 and the uniformity term not counted, no bound on a workspace statistic of a
+//! With the Frobenius norm, ‖X‖_F = √tr(XᵀX) gives Λ̄ = Λ/‖Λ‖_F, (Λ⁻¹)‾ = Λ⁻¹/‖Λ⁻¹‖_F,
+//! Ē0 = E0/‖E0‖_F and, for ‖E0⁺‖_F² = tr (E0 E0ᵀ)⁻¹, Ē0 = −G⁻² E0/‖E0⁺‖_F (G = E0 E0ᵀ).
+//!
+//! Where it applies ([`Evaluator::adjoint_applies`]: the joint form, a position task,
+//! C3 and the uniformity term not counted, no bound on a workspace statistic of a
 //! metric, revolute joints, parameters that move joint origins and the tip only by
 //! translation) it gives what forward mode gives to rounding; elsewhere
 //! [`Evaluator::values_and_gradients`] uses forward mode.
@@ -278,14 +281,13 @@ fn smooth_slope(x: f64, lo: f64, hi: f64) -> f64 {
 impl Evaluator<'_> {
     /// Whether [`Evaluator::values_and_gradients`] takes its gradients by adjoints for a step
     /// counting the cost terms `terms` (see the module `adjoint`): the joint form, a position
-    /// task, the spectral norm, C3 and the uniformity term not counted, no bound on a workspace
-    /// statistic of a metric. The parameters must also move joint origins and the tip by
+    /// task, C3 and the uniformity term not counted, no bound on a workspace statistic of a
+    /// metric. The parameters must also move joint origins and the tip by
     /// translation only, on revolute joints; that is checked on the model at each call.
     pub fn adjoint_applies(&self, terms: [bool; 3], uniformity: bool) -> bool {
         let d = self.design;
         self.task.is_none()
             && matches!(d.task, TaskKind::Position | TaskKind::PlanarXz)
-            && self.settings.norm == Norm::Spectral
             && !(terms[2] && self.weights.w[2] != 0.0)
             && !(uniformity && d.file.cost.uniformity.is_some())
             && !d
@@ -471,12 +473,22 @@ impl Evaluator<'_> {
         }
         let lambda = m.lambda;
         let mut lbar = SMatrix::<f64, M, M>::zeros();
+        // The adjoint of Λ⁻¹ taken directly (the Frobenius κ's ‖Λ⁻¹‖_F).
+        let mut lbar_inv = SMatrix::<f64, M, M>::zeros();
+        let frobenius = self.settings.norm == Norm::Frobenius;
         if on[0] {
-            let (lmin, lmax) = (m.lambda_eigenvalues[0], m.lambda_eigenvalues[M - 1]);
             let (a1, w1) = (self.weights.alpha[0], self.weights.w[0]);
-            lbar += projector(&lambda, lmax) * (w1 * (1.0 + a1 / lmin));
-            if a1 != 0.0 {
-                lbar -= projector(&lambda, lmin) * (w1 * a1 * lmax / (lmin * lmin));
+            if frobenius {
+                // C1 = ‖Λ‖_F (1 + α₁ ‖Λ⁻¹‖_F): d‖X‖_F = tr(X dX)/‖X‖_F.
+                let (nf, ni) = (lambda.norm(), m.lambda_inv.norm());
+                lbar += lambda * (w1 * (1.0 + a1 * ni) / nf);
+                lbar_inv += m.lambda_inv * (w1 * a1 * nf / ni);
+            } else {
+                let (lmin, lmax) = (m.lambda_eigenvalues[0], m.lambda_eigenvalues[M - 1]);
+                lbar += projector(&lambda, lmax) * (w1 * (1.0 + a1 / lmin));
+                if a1 != 0.0 {
+                    lbar -= projector(&lambda, lmin) * (w1 * a1 * lmax / (lmin * lmin));
+                }
             }
         }
         if on[1] {
@@ -488,12 +500,25 @@ impl Evaluator<'_> {
                 let c = e0(i);
                 gram += c * c.transpose();
             }
-            // Ē0 = q E0: dσ = tr(P E0 dE0ᵀ)/σ.
-            let mut q = projector(&gram, smax * smax) * (w2 * (-1.0 / (smax * smax)) / smax);
-            if a2 != 0.0 {
-                q += projector(&gram, smax * smax) * (w2 * a2 / smin / smax);
-                q -= projector(&gram, smin * smin) * (w2 * a2 * smax / (smin * smin) / smin);
-            }
+            // Ē0 = q E0.
+            let q = if frobenius {
+                // C2 = 1/‖E0‖_F + α₂ ‖E0‖_F ‖E0⁺‖_F with ‖E0‖_F² = tr G and ‖E0⁺‖_F² =
+                // tr G⁻¹ (G = E0 E0ᵀ): d tr G⁻¹ = −2 tr(E0ᵀ G⁻² dE0).
+                let Some(gi) = gram.try_inverse() else {
+                    return;
+                };
+                let (nf, np) = (gram.trace().sqrt(), gi.trace().sqrt());
+                SMatrix::<f64, M, M>::identity() * (w2 * (-1.0 / (nf * nf) + a2 * np) / nf)
+                    - gi * gi * (w2 * a2 * nf / np)
+            } else {
+                // dσ = tr(P E0 dE0ᵀ)/σ.
+                let mut q = projector(&gram, smax * smax) * (w2 * (-1.0 / (smax * smax)) / smax);
+                if a2 != 0.0 {
+                    q += projector(&gram, smax * smax) * (w2 * a2 / smin / smax);
+                    q -= projector(&gram, smin * smin) * (w2 * a2 * smax / (smin * smin) / smin);
+                }
+                q
+            };
             let projected = self.settings.gravity_bound == GravityBound::Projected;
             let mut t_bar = SVector::<f64, M>::zeros();
             for i in 0..n {
@@ -527,7 +552,7 @@ impl Evaluator<'_> {
             }
         }
         // (Λ⁻¹)‾ = −Λ Λ̄ Λ.
-        let lib = -(lambda * lbar * lambda);
+        let lib = lbar_inv - lambda * lbar * lambda;
         let lsym = lib + lib.transpose();
         // Z = A⁻¹ Ēᵀ (rows z_i).
         solve_mass(data, &mut w.ebar);

@@ -473,13 +473,21 @@ fn task_form_picks_the_best_configuration() {
 /// The adjoint gradient (`values_and_gradients` where it applies) equals forward mode to
 /// rounding for every parameter kind it covers: lengths, tube diameter and wall, a lumped mass
 /// and its position, peak torque, gear ratio, a URDF mass (planar, the full gravity bound, a
-/// minimum radius), and the shipped 4-joint study (the projected bound), for each step's terms,
-/// at the start and at a point away from it.
+/// minimum radius), and the shipped 4-joint study (the projected bound), each with the spectral
+/// and the Frobenius norm, for each step's terms, at the start and at a point away from it.
 #[test]
 fn adjoint_gradients_match_forward_mode() {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/artisan4/design.toml");
     let artisan4 = Design::from_file(&p).unwrap();
-    for d in [design("planar2r_adjoint.toml"), artisan4] {
+    // Each also with the Frobenius norm for ‖·‖ and κ.
+    let mut designs = vec![design("planar2r_adjoint.toml"), artisan4];
+    for k in 0..2 {
+        let mut f = designs[k].clone();
+        f.file.cost.norm = artisan_opspace::Norm::Frobenius;
+        designs.push(f);
+    }
+    for d in designs {
+        let frobenius = d.file.cost.norm == artisan_opspace::Norm::Frobenius;
         // The calibration's weights, with the terms and κ halves it switched off switched on
         // (every branch of the pass counts).
         let mut weights = calibrate(&d).unwrap().cost_weights();
@@ -504,7 +512,7 @@ fn adjoint_gradients_match_forward_mode() {
         // of E0 agree to 6e-10 (forward mode needs the Rayleigh-quotient derivative of the
         // separated eigenvalue in `symmetric_eigenvalues` there).
         let mut points = vec![start, moved];
-        if d.file.name == "artisan4" {
+        if d.file.name == "artisan4" && !frobenius {
             points.push(vec![
                 0.5254393369544399,
                 0.17997595751645573,
@@ -534,7 +542,8 @@ fn adjoint_gradients_match_forward_mode() {
                     for (k, (x, y)) in a.iter().zip(f).enumerate() {
                         assert!(
                             (x - y).abs() <= 1e-9 * scale + 1e-14,
-                            "{} {terms:?} {what} / {}: adjoint {x:e}, forward {y:e}",
+                            "{} {terms:?} (Frobenius: {frobenius}) {what} / {}: adjoint {x:e}, \
+                             forward {y:e}",
                             d.file.name,
                             d.parameters[k].name
                         );
