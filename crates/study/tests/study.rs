@@ -470,6 +470,49 @@ fn task_form_picks_the_best_configuration() {
     assert!(cold <= t && t < warm, "{cold} <= {t} < {warm}");
 }
 
+/// The shipped study with joint 4 locked at 0.5 rad (its actuator, peak-torque parameter and
+/// range removed), written into `dir` with the robot paths made absolute.
+fn artisan4_locked(dir: &Path) -> Design {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/artisan4");
+    let text = std::fs::read_to_string(src.join("design.toml")).unwrap();
+    let mut out = String::new();
+    let mut skip = false;
+    for block in text.split_inclusive('\n') {
+        let line = block.trim_end();
+        if line.starts_with("[[") || (line.starts_with('[') && !line.starts_with("[[")) {
+            skip = false;
+        }
+        if line.starts_with("joint = \"joint4\"") && out.ends_with("[[actuator]]\n") {
+            out.truncate(out.len() - "[[actuator]]\n".len());
+            skip = true;
+        }
+        if line == "name = \"tau4\"" {
+            out.truncate(out.len() - "[[parameter]]\n".len());
+            skip = true;
+        }
+        if skip {
+            continue;
+        }
+        let key = line.split('=').next().unwrap_or("").trim();
+        let fixed = match line.split_once("= \"") {
+            Some((head, rest)) if ["urdf", "actuators", "family"].contains(&key) => {
+                format!("{head}= \"{}/{rest}\n", src.display())
+            }
+            _ if key == "ranges" => {
+                "ranges = { joint3 = [-2.356194490192345, 2.356194490192345] }\n".to_string()
+            }
+            _ if line == "task = \"position\"" => {
+                "task = \"position\"\nlock = { joint4 = 0.5 }\n".into()
+            }
+            _ => block.to_string(),
+        };
+        out += &fixed;
+    }
+    let path = dir.join("artisan4-locked.toml");
+    std::fs::write(&path, out).unwrap();
+    Design::from_file(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// The adjoint gradient (`values_and_gradients` where it applies) equals forward mode to
 /// rounding for every parameter kind it covers: lengths, tube diameter and wall, a lumped mass
 /// and its position, peak torque, gear ratio, a URDF mass (planar, the full gravity bound, a
@@ -479,13 +522,23 @@ fn task_form_picks_the_best_configuration() {
 fn adjoint_gradients_match_forward_mode() {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/artisan4/design.toml");
     let artisan4 = Design::from_file(&p).unwrap();
-    // Each also with the Frobenius norm for ‖·‖ and κ.
-    let mut designs = vec![design("planar2r_adjoint.toml"), artisan4];
+    // Each also with the Frobenius norm for ‖·‖ and κ; and the shipped study with joint 4
+    // locked (its length parameter l3 then moves a locked joint's origin: a merged body's
+    // inertia and the next origin in the merged frame).
+    let locked_dir = tempfile::tempdir().unwrap();
+    let mut designs = vec![
+        design("planar2r_adjoint.toml"),
+        artisan4,
+        artisan4_locked(locked_dir.path()),
+    ];
     for k in 0..2 {
         let mut f = designs[k].clone();
         f.file.cost.norm = artisan_opspace::Norm::Frobenius;
         designs.push(f);
     }
+    let locked = &designs[2];
+    assert_eq!(locked.nq(), 3);
+    assert!(locked.parameters.iter().any(|p| p.name == "l3"));
     for d in designs {
         let frobenius = d.file.cost.norm == artisan_opspace::Norm::Frobenius;
         // The calibration's weights, with the terms and κ halves it switched off switched on
@@ -512,7 +565,7 @@ fn adjoint_gradients_match_forward_mode() {
         // of E0 agree to 6e-10 (forward mode needs the Rayleigh-quotient derivative of the
         // separated eigenvalue in `symmetric_eigenvalues` there).
         let mut points = vec![start, moved];
-        if d.file.name == "artisan4" && !frobenius {
+        if d.file.name == "artisan4" && !frobenius && d.file.robot.lock.is_empty() {
             points.push(vec![
                 0.5254393369544399,
                 0.17997595751645573,
