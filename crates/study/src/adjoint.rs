@@ -408,11 +408,16 @@ impl Evaluator<'_> {
         on: [bool; 2],
     ) -> (crate::eval::Acc<f64>, Sums) {
         let n = model.nq();
+        let holding = self
+            .design
+            .constraints
+            .iter()
+            .any(|c| matches!(c.quantity, ConstrainedQuantity::GravityHolding { .. }));
         let (total, workers) = self.sweep(
             model,
             rows,
             || Worker::<M>::new(n),
-            |w, p| self.adjoint_sample(model, rows, on, w, p),
+            |w, p| self.adjoint_sample(model, rows, (on, holding), w, p),
         );
         let mut sums = Sums::new(n);
         for w in &workers {
@@ -421,12 +426,13 @@ impl Evaluator<'_> {
         (total, sums)
     }
 
-    /// One sample's adjoints into the worker's sums.
+    /// One sample's adjoints into the worker's sums: of the cost terms `on` (C1, C2) and, with
+    /// `holding` (a gravity-holding constraint), of the gravity maxima.
     fn adjoint_sample<const M: usize>(
         &self,
         model: &Model<f64>,
         rows: [usize; M],
-        on: [bool; 2],
+        (on, holding): ([bool; 2], bool),
         w: &mut Worker<M>,
         p: &Sample<f64, M>,
     ) {
@@ -443,8 +449,8 @@ impl Evaluator<'_> {
                 .axis
                 .cross(&(w.geo.moment_from[i] - b.translation * w.geo.mass_from[i]));
         }
-        // The gravity maxima count every sample.
-        for i in 0..n {
+        // The gravity maxima count every sample; only the holding constraints read them.
+        for i in (0..n).filter(|_| holding) {
             let g = data.gravity[i];
             let sigma = self.lse_term(i, g) * if g < 0.0 { -1.0 } else { 1.0 };
             gravity_adjoint(model, data, &w.geo, i, sigma, &mut w.sums.gravity[i]);
