@@ -270,12 +270,7 @@ fn solve_mass<const M: usize>(data: &Data<f64>, rows: &mut [SVector<f64, M>]) {
 
 /// d s(t)/dx of the smoothstep s((x − lo)/(hi − lo)).
 fn smooth_slope(x: f64, lo: f64, hi: f64) -> f64 {
-    let t = (x - lo) / (hi - lo);
-    if t <= 0.0 || t >= 1.0 {
-        0.0
-    } else {
-        6.0 * t * (1.0 - t) / (hi - lo)
-    }
+    artisan_workspace::smoothstep_slope((x - lo) / (hi - lo)) / (hi - lo)
 }
 
 impl Evaluator<'_> {

@@ -65,4 +65,4 @@ pub use sampler::{
     SOBOL_MAX_DIMS,
 };
 pub use stats::{ErrorMethod, MetricStats, Quantile, Stats};
-pub use weight::{smoothstep, ConditioningBand, LimitMargin, Weight};
+pub use weight::{smoothstep, smoothstep_slope, ConditioningBand, LimitMargin, Weight};

@@ -14,6 +14,16 @@ pub fn smoothstep(t: f64) -> f64 {
     t * t * (3.0 - 2.0 * t)
 }
 
+/// The derivative of [`smoothstep`]: `s'(t) = 6t(1 − t)` inside `(0, 1)`, 0 outside.
+#[inline]
+pub fn smoothstep_slope(t: f64) -> f64 {
+    if t > 0.0 && t < 1.0 {
+        6.0 * t * (1.0 - t)
+    } else {
+        0.0
+    }
+}
+
 /// Width `δ_i` of the band near the joint limits in which the joint-limit factor rises from
 /// 0 to 1, as a fraction of each joint's range `upper_i − lower_i`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -294,12 +304,7 @@ impl PreparedWeight<'_> {
             Some(b) => {
                 let width = b.r_hi - b.r_lo;
                 let u = (info.conditioning - b.r_lo) / width;
-                let slope = if u > 0.0 && u < 1.0 {
-                    6.0 * u * (1.0 - u) / width
-                } else {
-                    0.0
-                };
-                (smoothstep(u), slope)
+                (smoothstep(u), smoothstep_slope(u) / width)
             }
             None => (1.0, 0.0),
         };
