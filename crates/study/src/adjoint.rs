@@ -42,7 +42,7 @@ use crate::eval::{
     eps, seeded, Evaluator, Sample, Values, ValuesAndGradients, WorkspaceValues, LANES,
 };
 use crate::file::TaskKind;
-use artisan_dynamics::{cholesky_solve, lit, Data, JointKind, Model};
+use artisan_dynamics::{cholesky_solve, lit, ChainParts, Data, JointKind, Model};
 use artisan_opspace::{GravityBound, Norm, METRICS};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
@@ -299,15 +299,18 @@ impl Evaluator<'_> {
         free: &[usize],
         terms: [bool; 3],
     ) -> Option<ValuesAndGradients> {
-        let passes: Vec<(Vec<Dual>, Model<Dual>)> = free
+        // Per pass of LANES directions: η, the parts and the model in dual numbers (the
+        // model's tangent, and what the constraints are evaluated on).
+        let passes: Vec<(Vec<Dual>, ChainParts<Dual>, Model<Dual>)> = free
             .chunks(LANES)
             .map(|w| {
                 let x = seeded(eta, w);
-                let m = self.design.model(&x);
-                (x, m)
+                let parts = self.design.parts(&x);
+                let m = self.design.layout.model(&parts);
+                (x, parts, m)
             })
             .collect();
-        if !passes.iter().all(|(_, m)| translations_only(m)) {
+        if !passes.iter().all(|(_, _, m)| translations_only(m)) {
             return None;
         }
         let model = self.design.model::<f64>(eta);
@@ -331,7 +334,14 @@ impl Evaluator<'_> {
         let mut grad = vec![0.0; free.len()];
         let mut jac = vec![vec![0.0; free.len()]; self.design.constraints.len()];
         let mut constraints = None;
-        for (pass, (x, md)) in passes.iter().enumerate() {
+        // The weight's part of the cost gradient, Σ_k (c_k − T) ∂w_k/∂(origins), T the cost.
+        let weighted: Vec<Vector3<f64>> = sums
+            .weight_cost
+            .iter()
+            .zip(&sums.weight)
+            .map(|(a, b)| a - b * cost)
+            .collect();
+        for (pass, (x, parts, md)) in passes.iter().enumerate() {
             let lanes = free.len().min((pass + 1) * LANES) - pass * LANES;
             let dual = |re: f64, d: &dyn Fn(usize) -> f64| {
                 let mut e = SVector::<f64, LANES>::zeros();
@@ -340,21 +350,12 @@ impl Evaluator<'_> {
                 }
                 Dual::new(re, Derivative::some(e))
             };
-            let dcost = |l: usize| {
-                if s > 0.0 {
-                    let weighted: Vec<Vector3<f64>> = sums
-                        .weight_cost
-                        .iter()
-                        .zip(&sums.weight)
-                        .map(|(a, b)| a - b * cost)
-                        .collect();
+            for l in 0..lanes {
+                grad[pass * LANES + l] = if s > 0.0 {
                     (sums.cost.contract(md, l) + origin_contraction(&weighted, md, l)) / s
                 } else {
                     0.0
-                }
-            };
-            for l in 0..lanes {
-                grad[pass * LANES + l] = dcost(l);
+                };
             }
             // The constraints read the gravity maxima (the only workspace values a design
             // on this path constrains); the other workspace values enter as constants.
@@ -373,7 +374,7 @@ impl Evaluator<'_> {
                 weight: c(ws.weight),
                 infinite_share: ws.infinite_share,
             };
-            let cons = self.constraints(x, &wsd);
+            let cons = self.constraints_on(x, parts, md, &wsd);
             for (r, v) in cons.iter().enumerate() {
                 for l in 0..lanes {
                     jac[r][pass * LANES + l] = eps(v, l);

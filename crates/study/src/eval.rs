@@ -7,7 +7,9 @@
 use crate::design::{ConstrainedQuantity, Design, Sense};
 use crate::file::{Statistic, TaskKind};
 use artisan_analysis::robot::{first_joint_is_vertical, rest_value};
-use artisan_dynamics::{forward_kinematics, gravity, jacobian, lit, Data, Model, Scalar};
+use artisan_dynamics::{
+    forward_kinematics, gravity, jacobian, lit, ChainParts, Data, Model, Scalar,
+};
 pub use artisan_opspace::METRICS;
 use artisan_opspace::{evaluate, union, CostWeights, MetricId, Metrics, Request, Settings};
 use artisan_workspace::{Domain, PointSet, Sampler, Weight};
@@ -264,14 +266,18 @@ impl<'a> Evaluator<'a> {
     /// Workspace means at design η in scalar T; the task form picks each position's
     /// configuration by the cost terms `terms` (those with a non-zero weight).
     pub fn workspace_for<T: Lane>(&self, eta: &[T], terms: [bool; 3]) -> WorkspaceValues<T> {
-        let model = self.design.model(eta);
+        self.workspace_on(&self.design.model(eta), terms)
+    }
+
+    /// [`Evaluator::workspace_for`] of the design's model at η, already built.
+    fn workspace_on<T: Lane>(&self, model: &Model<T>, terms: [bool; 3]) -> WorkspaceValues<T> {
         if let Some(task) = &self.task {
-            return self.task_workspace(task, &model, terms);
+            return self.task_workspace(task, model, terms);
         }
         match self.design.task {
-            TaskKind::Position => self.workspace_m::<T, 3>(&model, [0, 1, 2]),
-            TaskKind::Pose => self.workspace_m::<T, 6>(&model, [0, 1, 2, 3, 4, 5]),
-            TaskKind::PlanarXz => self.workspace_m::<T, 2>(&model, [0, 2]),
+            TaskKind::Position => self.workspace_m::<T, 3>(model, [0, 1, 2]),
+            TaskKind::Pose => self.workspace_m::<T, 6>(model, [0, 1, 2, 3, 4, 5]),
+            TaskKind::PlanarXz => self.workspace_m::<T, 2>(model, [0, 2]),
         }
     }
 
@@ -465,9 +471,11 @@ impl<'a> Evaluator<'a> {
 
     /// Objective of a step (its cost terms) and every constraint at η.
     pub fn values<T: Lane>(&self, eta: &[T], terms: [bool; 3], uniformity: bool) -> Values<T> {
-        let ws = self.workspace_for(eta, terms);
+        let parts = self.design.parts(eta);
+        let model = self.design.layout.model(&parts);
+        let ws = self.workspace_on(&model, terms);
         let cost = self.objective(&ws, terms, uniformity);
-        let constraints = self.constraints(eta, &ws);
+        let constraints = self.constraints_on(eta, &parts, &model, &ws);
         Values {
             workspace: ws,
             cost,
@@ -498,9 +506,20 @@ impl<'a> Evaluator<'a> {
     }
 
     pub(crate) fn constraints<T: Scalar>(&self, eta: &[T], ws: &WorkspaceValues<T>) -> Vec<T> {
+        let parts = self.design.parts(eta);
+        let model = self.design.layout.model(&parts);
+        self.constraints_on(eta, &parts, &model, ws)
+    }
+
+    /// Every constraint's value at η, whose parts and model are given.
+    pub(crate) fn constraints_on<T: Scalar>(
+        &self,
+        eta: &[T],
+        parts: &ChainParts<T>,
+        model: &Model<T>,
+        ws: &WorkspaceValues<T>,
+    ) -> Vec<T> {
         let d = self.design;
-        let parts = d.parts(eta);
-        let model = d.layout.model(&parts);
         let point: Vector3<T> = Vector3::new(
             lit(self.settings.point[0]),
             lit(self.settings.point[1]),
@@ -510,10 +529,10 @@ impl<'a> Evaluator<'a> {
             .iter()
             .map(|c| match &c.quantity {
                 ConstrainedQuantity::Reach { q, shoulder } => {
-                    let mut data = Data::new(&model);
+                    let mut data = Data::new(model);
                     let qt: Vec<T> = q.iter().map(|&x| lit(x)).collect();
-                    forward_kinematics(&model, &mut data, &qt);
-                    jacobian(&model, &mut data, &point);
+                    forward_kinematics(model, &mut data, &qt);
+                    jacobian(model, &mut data, &point);
                     (data.op_position - data.bodies[*shoulder].translation).norm()
                 }
                 ConstrainedQuantity::MovingMass => model.moving_mass(),
@@ -526,7 +545,7 @@ impl<'a> Evaluator<'a> {
                         - model.joints()[*joint].actuator.peak_torque
                 }
                 ConstrainedQuantity::Deflection { q } => {
-                    crate::deflection::deflection(d, &parts, &model, eta, q, &point).norm()
+                    crate::deflection::deflection(d, parts, model, eta, q, &point).norm()
                 }
                 ConstrainedQuantity::Linear(terms) => terms
                     .iter()
