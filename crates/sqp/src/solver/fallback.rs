@@ -59,20 +59,7 @@ impl RowScaled {
 /// Elastic-QP model `gᵀd + ½ dᵀBd + ρ θ(c + J d)` (`θ` the l1 violation).
 fn elastic_model(hess: &[f64], pt: &Point, dv: &Derivs, d: &[f64], rho: f64) -> f64 {
     let n = d.len();
-    let (me, mi) = (pt.ce.len(), pt.ci.len());
-    let lin_e = jac_times(&dv.je, d, me, n);
-    let lin_i = jac_times(&dv.ji, d, mi, n);
-    let theta_lin = pt
-        .ce
-        .iter()
-        .zip(&lin_e)
-        .map(|(c, l)| (c + l).abs())
-        .sum::<f64>()
-        + pt.ci
-            .iter()
-            .zip(&lin_i)
-            .map(|(c, l)| (c + l).max(0.0))
-            .sum::<f64>();
+    let theta_lin = linearized_violation(pt, dv, d);
     let bd: f64 = (0..n)
         .map(|i| d[i] * dot(&hess[i * n..(i + 1) * n], d))
         .sum();

@@ -333,28 +333,17 @@ impl<P: FusedProblem + ?Sized> Solver<'_, P> {
         observer: &mut dyn FnMut(&IterationRecord) -> ControlFlow<()>,
     ) -> bool {
         let s = &self.ctx.settings;
-        let acceptable = tests.acceptable;
         let infeasible = elastic && tests.viol > s.tol_feasibility;
-        if acceptable {
-            self.finish(
-                SqpStatus::Acceptable,
-                Some(st),
-                tests.kkt,
-                penalty,
-                elastic,
-                None,
-                observer,
-            );
-            return false;
-        }
-        if !*retried_identity {
+        if !tests.acceptable && !*retried_identity {
             // Retry the iteration once from a fresh Hessian.
             *retried_identity = true;
             self.it.hess = identity(self.ctx.n);
             self.it.first_update = true;
             return true;
         }
-        let status = if infeasible {
+        let status = if tests.acceptable {
+            SqpStatus::Acceptable
+        } else if infeasible {
             SqpStatus::Infeasible
         } else {
             SqpStatus::LineSearchFailure
