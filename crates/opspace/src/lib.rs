@@ -13,8 +13,8 @@ mod metrics;
 mod settings;
 
 pub use linalg::{
-    certainly_well_conditioned, det, null_vector, spd_inverse, spd_inverse_into, symmetric_eigen,
-    symmetric_eigenvalues,
+    certainly_well_conditioned, det, eigenprojector, null_vector, spd_inverse, spd_inverse_into,
+    symmetric_eigen, symmetric_eigenvalues,
 };
 pub use metrics::{
     evaluate, extremes_exact, Flags, Metrics, MAX_EXACT_FACETS, MAX_EXACT_SIGN_JOINTS,

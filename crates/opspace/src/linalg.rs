@@ -541,6 +541,40 @@ fn adjugate3<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> ([[T; 3]; 3], T
     ([[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]], a00_det)
 }
 
+/// The orthogonal projector v vᵀ onto the eigenvector of the symmetric m×m `s` (m ≤ 3) at its
+/// simple eigenvalue `lambda`: adj(s − λI) / tr adj(s − λI) (the adjugate of [`adjugate3`] for
+/// m = 3). A simple eigenvalue λ has dλ = tr(P dS) for a symmetric change dS. Zero when λ is not
+/// resolved as simple (tr adj ≤ 1e-12 ‖s‖ᵐ⁻¹), and for m > 3.
+pub fn eigenprojector<const M: usize>(s: &SMatrix<f64, M, M>, lambda: f64) -> SMatrix<f64, M, M> {
+    let d = s - SMatrix::<f64, M, M>::identity() * lambda;
+    let mut adj = SMatrix::<f64, M, M>::zeros();
+    match M {
+        1 => adj[(0, 0)] = 1.0,
+        2 => {
+            adj[(0, 0)] = d[(1, 1)];
+            adj[(1, 1)] = d[(0, 0)];
+            adj[(0, 1)] = -d[(0, 1)];
+            adj[(1, 0)] = -d[(1, 0)];
+        }
+        3 => {
+            let (c, _) = adjugate3(&d);
+            for (i, row) in c.iter().enumerate() {
+                for (j, &x) in row.iter().enumerate() {
+                    adj[(i, j)] = x;
+                }
+            }
+        }
+        _ => return SMatrix::zeros(),
+    }
+    let t = adj.trace();
+    let scale = s.norm().max(f64::MIN_POSITIVE);
+    if t.abs() > 1e-12 * scale.powi(M as i32 - 1) {
+        adj / t
+    } else {
+        SMatrix::zeros()
+    }
+}
+
 /// A⁻¹ = Xᵀ D⁻¹ X (X = L⁻¹) for A = L D Lᵀ, on plain arrays with loops of constant trip count
 /// (the triangular bounds are tests on the indices, so the compiler unrolls every loop and
 /// folds the tests away), into `inv`. `false` when a pivot is not > 0 and finite.

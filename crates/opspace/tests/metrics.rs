@@ -1267,3 +1267,24 @@ fn eigenvalue_derivatives_at_a_near_double_pair_are_first_order_perturbation() {
         }
     }
 }
+
+/// The eigenprojector of a symmetric 3×3 (and 2×2) with known eigenvectors is v vᵀ at each
+/// eigenvalue, and 0 at a double one.
+#[test]
+fn eigenprojector_is_the_outer_product_of_the_eigenvector() {
+    use nalgebra::{Matrix2, Matrix3, Rotation2, Rotation3, Vector2, Vector3};
+    let v = Rotation3::from_euler_angles(0.4, 1.1, -0.3).into_inner();
+    let lam = [0.5, 2.0, 7.0];
+    let a = v * Matrix3::from_diagonal(&Vector3::from(lam)) * v.transpose();
+    for (k, &l) in lam.iter().enumerate() {
+        let p = eigenprojector(&a, l);
+        let want = v.column(k) * v.column(k).transpose();
+        assert!((p - want).norm() < 1e-13, "{k}: {p} vs {want}");
+    }
+    let r = Rotation2::new(0.7).into_inner();
+    let b = r * Matrix2::from_diagonal(&Vector2::new(1.0, 4.0)) * r.transpose();
+    let p = eigenprojector(&b, 4.0);
+    assert!((p - r.column(1) * r.column(1).transpose()).norm() < 1e-14);
+    let double = v * Matrix3::from_diagonal(&Vector3::new(2.0, 2.0, 5.0)) * v.transpose();
+    assert_eq!(eigenprojector(&double, 2.0), Matrix3::zeros());
+}

@@ -43,7 +43,7 @@ use crate::eval::{
 };
 use crate::file::TaskKind;
 use artisan_dynamics::{cholesky_solve, lit, ChainParts, Data, JointKind, Model};
-use artisan_opspace::{GravityBound, Norm, METRICS};
+use artisan_opspace::{eigenprojector, GravityBound, Norm, METRICS};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
 
@@ -222,39 +222,6 @@ impl<const M: usize> Worker<M> {
             jbar3: vec![Vector3::zeros(); n],
             origin: vec![Vector3::zeros(); n + 1],
         }
-    }
-}
-
-/// The orthogonal projector v vᵀ on the eigenvector of the symmetric `s` at its simple
-/// eigenvalue `lambda`: adj(s − λI)/tr adj(s − λI) (0 where λ is not resolved as simple).
-fn projector<const M: usize>(s: &SMatrix<f64, M, M>, lambda: f64) -> SMatrix<f64, M, M> {
-    let d = s - SMatrix::<f64, M, M>::identity() * lambda;
-    let mut adj = SMatrix::<f64, M, M>::zeros();
-    match M {
-        1 => adj[(0, 0)] = 1.0,
-        2 => {
-            adj[(0, 0)] = d[(1, 1)];
-            adj[(1, 1)] = d[(0, 0)];
-            adj[(0, 1)] = -d[(0, 1)];
-            adj[(1, 0)] = -d[(1, 0)];
-        }
-        3 => {
-            for i in 0..3 {
-                for j in 0..3 {
-                    let (r0, r1) = ((j + 1) % 3, (j + 2) % 3);
-                    let (c0, c1) = ((i + 1) % 3, (i + 2) % 3);
-                    adj[(i, j)] = d[(r0, c0)] * d[(r1, c1)] - d[(r0, c1)] * d[(r1, c0)];
-                }
-            }
-        }
-        _ => return SMatrix::zeros(),
-    }
-    let t = adj.trace();
-    let scale = s.norm().max(f64::MIN_POSITIVE);
-    if t.abs() > 1e-12 * scale.powi(M as i32 - 1) {
-        adj / t
-    } else {
-        SMatrix::zeros()
     }
 }
 
@@ -487,9 +454,9 @@ impl Evaluator<'_> {
                 lbar_inv += m.lambda_inv * (w1 * a1 * nf / ni);
             } else {
                 let (lmin, lmax) = (m.lambda_eigenvalues[0], m.lambda_eigenvalues[M - 1]);
-                lbar += projector(&lambda, lmax) * (w1 * (1.0 + a1 / lmin));
+                lbar += eigenprojector(&lambda, lmax) * (w1 * (1.0 + a1 / lmin));
                 if a1 != 0.0 {
-                    lbar -= projector(&lambda, lmin) * (w1 * a1 * lmax / (lmin * lmin));
+                    lbar -= eigenprojector(&lambda, lmin) * (w1 * a1 * lmax / (lmin * lmin));
                 }
             }
         }
@@ -514,10 +481,12 @@ impl Evaluator<'_> {
                     - gi * gi * (w2 * a2 * nf / np)
             } else {
                 // dσ = tr(P E0 dE0ᵀ)/σ.
-                let mut q = projector(&gram, smax * smax) * (w2 * (-1.0 / (smax * smax)) / smax);
+                let mut q =
+                    eigenprojector(&gram, smax * smax) * (w2 * (-1.0 / (smax * smax)) / smax);
                 if a2 != 0.0 {
-                    q += projector(&gram, smax * smax) * (w2 * a2 / smin / smax);
-                    q -= projector(&gram, smin * smin) * (w2 * a2 * smax / (smin * smin) / smin);
+                    q += eigenprojector(&gram, smax * smax) * (w2 * a2 / smin / smax);
+                    q -= eigenprojector(&gram, smin * smin)
+                        * (w2 * a2 * smax / (smin * smin) / smin);
                 }
                 q
             };
@@ -622,8 +591,8 @@ impl Evaluator<'_> {
                 gram += c * c.transpose();
             }
             let dr = p.base * db * h;
-            let q = projector(&gram, smin * smin) * (dr / (smax * smin))
-                - projector(&gram, smax * smax) * (dr * smin / (smax * smax * smax));
+            let q = eigenprojector(&gram, smin * smin) * (dr / (smax * smin))
+                - eigenprojector(&gram, smax * smax) * (dr * smin / (smax * smax * smax));
             for i in 0..n {
                 let v = q * jcol(i);
                 for (a, &r) in rows.iter().enumerate() {
