@@ -542,7 +542,7 @@ fn adjugate3<T: Scalar, const M: usize>(a: &SMatrix<T, M, M>) -> ([[T; 3]; 3], T
 }
 
 /// The orthogonal projector v vᵀ onto the eigenvector of the symmetric m×m `s` (m ≤ 3) at its
-/// simple eigenvalue `lambda`: adj(s − λI) / tr adj(s − λI) (the adjugate of [`adjugate3`] for
+/// simple eigenvalue `lambda`: adj(s − λI) / tr adj(s − λI) (the adjugate of `adjugate3` for
 /// m = 3). A simple eigenvalue λ has dλ = tr(P dS) for a symmetric change dS. Zero when λ is not
 /// resolved as simple (tr adj ≤ 1e-12 ‖s‖ᵐ⁻¹), and for m > 3.
 pub fn eigenprojector<const M: usize>(s: &SMatrix<f64, M, M>, lambda: f64) -> SMatrix<f64, M, M> {
